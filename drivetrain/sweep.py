@@ -223,7 +223,7 @@ def support_stiffness(axle, member: str, flank: str = "drive") -> tuple[float, f
     return tuple(stiffness)
 
 
-def lumped8_parameters(scenario, table, spec: Lumped8Spec = Lumped8Spec()):
+def lumped8_parameters(scenario, table, spec: Lumped8Spec = Lumped8Spec(), *, torsional=None):
     """8-DOF model parameters from a scenario, its mesh table and the axle model.
 
     Parameters
@@ -231,6 +231,10 @@ def lumped8_parameters(scenario, table, spec: Lumped8Spec = Lumped8Spec()):
     scenario : scenarios.Scenario
     table : contact.meshtable.MeshTable
     spec : Lumped8Spec
+    torsional : drivetrain.torsional.TorsionalParameters or None
+        The scenario's torsional parameters when the caller already has them
+        (:func:`drivetrain.simulation.torsional_parameters` of ``scenario`` and
+        ``table``); None computes them.
 
     Returns
     -------
@@ -248,7 +252,8 @@ def lumped8_parameters(scenario, table, spec: Lumped8Spec = Lumped8Spec()):
     from drivetrain.lumped8 import Lumped8Parameters, line_of_action
     from drivetrain.simulation import torsional_parameters
 
-    torsional = torsional_parameters(scenario, table)
+    if torsional is None:
+        torsional = torsional_parameters(scenario, table)
     axle = default_axle(spec.axle or scenario.gearset)
     mp = axle.mean_point
     if (mp.pinion_teeth, mp.gear_teeth) != (table.pinion_teeth, table.gear_teeth):
@@ -464,7 +469,7 @@ def model_record(
     if model == "torsional":
         values = _plain(dataclasses.replace(params, friction=None))
     else:
-        values = _plain(lumped8_parameters(scenario, table, lumped8))
+        values = _plain(lumped8_parameters(scenario, table, lumped8, torsional=params))
         for key in ("pinion_torque", "gear_torque", "runout"):
             values.pop(key)
     values.pop("friction")
