@@ -1,16 +1,16 @@
 """Benchmark: loaded tooth contact table of one flank, 32 angles x 8 torques, cold and warm.
 
-A synthetic mesh (``benchmarks/_synthetic_mesh.py``: two synthetic teeth,
-three tooth pairs in mesh, 16 x 24 contact cells per pair, 1152 unknowns)
-stands in for a hypoid flank until the hypoid surfaces feed
-:class:`contact.flank.ToothGeometry`. Cold: empty FE cache (a temporary
+The LTCA solver alone on a synthetic mesh (``benchmarks/_synthetic_mesh.py``:
+two synthetic teeth, three tooth pairs in mesh, 16 x 24 contact cells per
+pair, 1152 unknowns); ``bench_tables.py`` times the same on the real hypoid
+flank of the 13x36 preset. Cold: empty FE cache (a temporary
 ``HYPOID_CACHE_DIR``), both teeth built by the FE model; warm: the same run
 again, the FE compliances read from the cache. Each angle reuses the pair's
 influence matrix; each torque is one :func:`contact.ltca.solve_loaded_contact`
 warm-started from the previous torque's active set. Targets of issue 4:
 <= 120 s cold, <= 30 s warm. Prints one JSON document.
 
-Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_ltca.py`` (about 20 s).
+Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_ltca.py`` (about 5 s).
 """
 
 from __future__ import annotations

@@ -7,9 +7,10 @@ compliance of both teeth (cold: an empty temporary ``HYPOID_CACHE_DIR``; warm:
 the same run again, read from the cache), contact cells, separations and one
 loaded contact solve per angle and torque. Targets of issue 4: <= 120 s cold,
 <= 30 s warm on the project's 2-core machine. Prints one JSON document with the
-wall times, the time per LTCA solve and the mean stiffness per face width.
+wall times, the time per LTCA solve and the mean stiffness per face width,
+then the same figures in one line of text.
 
-Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_tables.py`` (about 20 s).
+Run: ``OPENBLAS_NUM_THREADS=1 python benchmarks/bench_tables.py`` (about 30 s: 13–15 s cold, 12–16 s warm).
 """
 
 from __future__ import annotations

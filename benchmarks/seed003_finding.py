@@ -33,7 +33,7 @@ cuts them into the driving parts of :data:`drivetrain.cycle_analysis.PARTS`
 It prints whether each statement holds, with the numbers.
 
 Run: ``python benchmarks/seed003_finding.py [--cycles nedc wltc3b] [--from nedc=PATH ...]
-[--out DIR]`` (wall time on one core: manoeuvre ≈ 1.5 min, NEDC ≈ 4.5 min, WLTC ≈ 8 min).
+[--out DIR]`` (wall time on one core: manoeuvre ≈ 1.5 min, NEDC ≈ 4 min, WLTC ≈ 6.5 min).
 """
 
 from __future__ import annotations

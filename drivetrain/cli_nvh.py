@@ -376,7 +376,7 @@ def register(subparsers) -> None:
     sweep.add_argument(
         "--cache-dir",
         default=None,
-        help="point cache (default: $HYPOID_CACHE_DIR or ~/.cache/hypoid-drivetrain/sweeps)",
+        help="point cache (default: $HYPOID_CACHE_DIR/sweeps or ~/.cache/hypoid-drivetrain/sweeps)",
     )
     sweep.add_argument("--out", default="results", help="output folder (default: ./results)")
     sweep.add_argument("--quiet", action="store_true", help="no progress bar")

@@ -27,7 +27,7 @@ Execution and cache
 context) or, given a scheduler address, on a ``dask.distributed`` cluster.
 Every finished point is written at once, atomically, as a small JSON file
 named by the SHA-256 of its task record and the library version
-(:func:`task_key`) in the cache folder (``HYPOID_CACHE_DIR`` or
+(:func:`task_key`) in the cache folder (``$HYPOID_CACHE_DIR/sweeps`` or
 ``~/.cache/hypoid-drivetrain/sweeps``), so an interrupted sweep (a killed
 worker, Ctrl-C) resumes with only the missing points.
 
@@ -923,9 +923,14 @@ def run_task(task: SweepTask) -> dict:
 
 
 def default_cache_dir() -> Path:
-    """``$HYPOID_CACHE_DIR`` or ``~/.cache/hypoid-drivetrain/sweeps``."""
+    """``$HYPOID_CACHE_DIR/sweeps`` or ``~/.cache/hypoid-drivetrain/sweeps``.
+
+    The ``sweeps`` folder keeps the point files apart from the FE influence
+    coefficients that :mod:`contact.fe_tooth` caches in the same root.
+    """
     env = os.environ.get(CACHE_ENV)
-    return Path(env) if env else Path.home() / ".cache" / "hypoid-drivetrain" / "sweeps"
+    root = Path(env) if env else Path.home() / ".cache" / "hypoid-drivetrain"
+    return root / "sweeps"
 
 
 class PointCache:
