@@ -5,8 +5,9 @@ and its rotation about its own axis, on linear spring–damper supports in the
 three directions of the gear-set frame (seed 002's 8-DOF model). The mesh is
 a spring–damper along the line of action (LOA) of the loaded flank with the
 backlash dead zone of the torsional model; flank friction, when given, adds
-the torsional model's friction torques to the two rotations (seed 002's model
-has none; the translational share of the friction force is left out).
+the torsional model's friction torques to the two rotations and the friction
+force at the mean contact point to the two translations (seed 002's model has
+none; see "Flank friction" below).
 
 Coordinates, frame and DOF order
 --------------------------------
@@ -42,11 +43,52 @@ Sign conventions
   with two, a translation into the tooth space can load both flanks at once.
 - Equations of motion (seed 002), summed over the flanks::
 
-      m_p·ü_p + C_p·u̇_p + K_p·u_p = −Σ F·n        I_p·θp'' = T_p − Σ λp·F
-      m_g·ü_g + C_g·u̇_g + K_g·u_g = +Σ F·n        I_g·θg'' = Σ λg·F − T_g
+      m_p·ü_p + C_p·u̇_p + K_p·u_p = −Σ F·n + Σ F_fp    I_p·θp'' = T_p − Σ λp·F + Σ T_fp
+      m_g·ü_g + C_g·u̇_g + K_g·u_g = +Σ F·n − Σ F_fp    I_g·θg'' = Σ λg·F − T_g + Σ T_fg
 
   so a drive-flank mesh force pushes the pinion back along ``−n`` and the gear
-  along ``+n`` (statics: ``u_p = −F·n/k_p``, ``u_g = +F·n/k_g`` per direction).
+  along ``+n`` (statics: ``u_p = (−F·n + F_fp)/k_p``, ``u_g = (F·n − F_fp)/k_g``
+  per direction); the friction terms ``F_fp``, ``T_fp``, ``T_fg`` are those of
+  "Flank friction" below.
+
+Flank friction
+--------------
+The friction hook of the torsional model (``T_fp, T_fg = hook(F, ωp, ωg,
+arm)`` per loaded flank) keeps acting on θp and θg unchanged, so the
+stiff-support limit is the torsional model with its friction loss. A line of
+action with a sliding direction (:func:`line_of_action` from a mean point,
+:func:`sliding_direction`) also carries the friction force to the
+translations. At the mean point ``r`` the pinion slides relative to the gear
+with ``v_s = ωp·a_p × (r − o_p) − ωg·a_g × (r − o_g)`` (forward rotation axes
+``a_p = −x``, ``a_g = +y`` through the points ``o_p``, ``o_g`` of the axes,
+``ωg = ωp·N_p/N_g``); its part in the tangent plane of the flank normal ``m``
+gives the constant unit sliding direction ``t`` of the flank::
+
+    t = (v_s − (v_s·m)·m) / |v_s − (v_s·m)·m|,   s_p = |v_s − (v_s·m)·m| / ωp
+
+The force of the gear on the pinion is lumped as a Coulomb point force along
+``t`` that dissipates the hook's friction power at the sliding speed
+``s_p·ωp`` of the mean point, and the gear gets its reaction::
+
+    F_fp = ((T_fp + (N_p/N_g)·T_fg)/s_p)·t,   F_fg = −F_fp,
+    |F_fp| = P_f/(s_p·ωp),   P_f = −(T_fp·ωp + T_fg·ωg)  (nominal ratio)
+
+so that ``|F_fp| = μ·|F|`` for a Coulomb hook whose arm is the mean point's
+sliding (:class:`drivetrain.torsional.ConstantFriction` with ``a_f = s_p``;
+with the table's load-share-weighted arm ``|F_fp| = μ·|F|·a_f/s_p``). The
+hooks' torques oppose the sliding (``T_fp + (N_p/N_g)·T_fg < 0`` while the
+pinion turns forward and slides along ``+t``), so ``F_fp`` opposes it too.
+Both torques stay the hook's rather than the moments of ``±F_fp`` about the
+two axes: the hook carries the calibrated loss split (e.g.
+:class:`drivetrain.torsional.ConstantFriction` puts all of it on the pinion)
+that the single mean-point force cannot reproduce, and the stiff-support
+limit must stay the torsional model with its friction loss; ``F_fp`` is the
+bearing-load (translational) share. The equations of motion gain ``+F_fp`` on
+the pinion translations and ``−F_fp`` on the gear's; a line without a sliding
+direction leaves the translational share out. The friction power output is
+the work rate taken out by all friction terms,
+``P_f = −(T_fp·ωp + T_fg·ωg + F_fp·(u̇_p − u̇_g))``, so that
+``E_mech(t) + ∫P_f dt − (T_p·θp − T_g·θg)`` stays constant without damping.
 
 Two slips of the seed text are not copied: it prints ``−F n_g`` on the gear
 translations, which with its own ``s_n`` breaks action and reaction (and
@@ -60,13 +102,15 @@ are not differentiated into the forces.
 
 Building blocks (``EXUDYN_NOTES.md``): exudyn integrates the equations in
 mesh coordinates ``z = S·q`` whose first entries are the flank displacements
-(``δ_d``, and ``δ_c`` when the coast line differs), θp and θg, completed by
-translations (:func:`_mesh_coordinates`). A ``NodeGenericODE2`` holds these
-three or four coordinates and a second one the rest; an ``ObjectGenericODE2``
+(``δ_d``, and ``δ_c`` when the coast line differs), θp and θg, with friction
+on the translations one friction coordinate ``(t/s_p)·(u_p − u_g)`` per line
+(unless spanned by the others), completed by translations
+(:func:`_mesh_coordinates`). A ``NodeGenericODE2`` holds these three to five
+coordinates and a second one the rest; an ``ObjectGenericODE2``
 on both carries the transformed mass, support stiffness and support damping
 matrices (compiled) and a second one on the first node the mesh law, a Python
 force user function in plain scalar math that reads its displacement and
-rate directly, with no dot products, and returns three or four entries;
+rate directly, with no dot products, and returns three to five entries;
 explicit fixed-step RK44 (default) or RK67. With a varying line of action
 the model keeps the physical coordinates and the user function forms the
 flank displacements itself.
@@ -75,7 +119,10 @@ Cost per step in ``benchmarks/bench_lumped8.py``: 4.8 µs with RK44 (about
 1.1 µs exudyn's solver, 1.9 µs the Python call overhead of the four
 evaluations, 1.8 µs the mesh law) and 8.6 µs with RK67, against 7.1–8.0 µs
 per RK44 step with all eight physical coordinates in one node and an 8-entry
-user function. At a DTE-RMS error of 1e-3 in contact this is about 4× faster
+user function. Flank friction with the translational share on two flank
+lines (five mesh coordinates) costs about 6.1 µs per RK44 step, against 5.4 µs
+with the torques alone (quick timing, 13:36 mean-point lines, μ = 0.08).
+At a DTE-RMS error of 1e-3 in contact this is about 4× faster
 than the cheapest scipy ``solve_ivp`` setting (LSODA), not the 30× sought
 (see the benchmark).
 
@@ -121,6 +168,7 @@ __all__ = [
     "Runout",
     "SCHEMES",
     "line_of_action",
+    "sliding_direction",
     "static_state",
 ]
 
@@ -171,6 +219,14 @@ LUMPED8_CHANNELS: dict[str, tuple[str, str]] = {
         "kinetic energy + support spring energy + mesh spring energy 0.5*k*approach^2",
     ),
     "runout_te": ("m", "runout excitation e_r along the line of action"),
+    **{
+        f"pinion_friction_force_{axis}": (
+            "N",
+            f"flank friction force of the gear on the pinion along {axis} (the gear gets "
+            "the opposite)",
+        )
+        for axis in "xyz"
+    },
 }
 
 
@@ -199,12 +255,23 @@ class LineOfAction:
         Directional rotation radii of pinion and gear along the LOA.
     name : str
         Used in error messages (``"drive"``, ``"coast"``).
+    sliding : array_like, shape (3,) or (n, 3), or None [-]
+        Unit sliding direction ``t`` of the pinion relative to the gear at the
+        mean point in forward rotation, orthogonal to ``normal``
+        (:func:`sliding_direction`); None leaves the translational share of
+        the flank friction out.
+    sliding_speed : float or array_like, shape (n,), or None [m/rad]
+        ``s_p``, the sliding speed along ``t`` at the mean point per unit
+        pinion speed (> 0); given with ``sliding``. The friction force has the
+        magnitude of the friction power over ``s_p·ωp`` (module docstring).
     """
 
     normal: np.ndarray
     lambda_p: np.ndarray
     lambda_g: np.ndarray
     name: str = "line of action"
+    sliding: np.ndarray | None = None
+    sliding_speed: np.ndarray | None = None
 
     def __post_init__(self):
         normal = np.atleast_2d(np.asarray(self.normal, dtype=float))
@@ -213,20 +280,40 @@ class LineOfAction:
         lg = np.broadcast_to(np.asarray(self.lambda_g, dtype=float), (size,)).copy()
         if normal.shape != (size, 3):
             raise ModelParameterError(f"{self.name}.normal: shape {normal.shape}; (3,) or (n, 3)")
-        length = np.linalg.norm(normal, axis=1)
-        bad = np.flatnonzero(~(np.abs(length - 1.0) <= UNIT_TOLERANCE))
-        if bad.size:
-            i = int(bad[0])
+        _check_unit(f"{self.name}.normal", normal)
+        values = {"normal": normal, "lambda_p": lp, "lambda_g": lg}
+        if (self.sliding is None) != (self.sliding_speed is None):
             raise ModelParameterError(
-                f"{self.name}.normal[{i}] = {normal[i].tolist()} has length {length[i]:.9g}: "
-                f"must be a unit vector (|n| = 1 within {UNIT_TOLERANCE:g})"
+                f"{self.name}: sliding = {self.sliding!r} and sliding_speed = "
+                f"{self.sliding_speed!r}: give both or neither"
             )
-        for label, values in (("lambda_p", lp), ("lambda_g", lg)):
-            if not np.all(np.isfinite(values) & (values > 0.0)):
+        if self.sliding is not None:
+            sliding = np.atleast_2d(np.asarray(self.sliding, dtype=float))
+            if sliding.shape not in ((1, 3), (size, 3)):
                 raise ModelParameterError(
-                    f"{self.name}.{label} = {values.tolist()}: must be finite and > 0"
+                    f"{self.name}.sliding: shape {sliding.shape}; (3,) or ({size}, 3) as normal"
                 )
-        for name, value in (("normal", normal), ("lambda_p", lp), ("lambda_g", lg)):
+            sliding = np.broadcast_to(sliding, (size, 3)).copy()
+            _check_unit(f"{self.name}.sliding", sliding)
+            across = np.abs(np.einsum("ij,ij->i", sliding, normal))
+            bad = np.flatnonzero(~(across <= UNIT_TOLERANCE))
+            if bad.size:
+                i = int(bad[0])
+                raise ModelParameterError(
+                    f"{self.name}.sliding[{i}] = {sliding[i].tolist()}: sliding·normal = "
+                    f"{across[i]:.3g}; must be orthogonal to the normal (within "
+                    f"{UNIT_TOLERANCE:g})"
+                )
+            values["sliding"] = sliding
+            values["sliding_speed"] = np.broadcast_to(
+                np.asarray(self.sliding_speed, dtype=float), (size,)
+            ).copy()
+        for label in ("lambda_p", "lambda_g", "sliding_speed"):
+            if label in values and not np.all(np.isfinite(values[label]) & (values[label] > 0.0)):
+                raise ModelParameterError(
+                    f"{self.name}.{label} = {values[label].tolist()}: must be finite and > 0"
+                )
+        for name, value in values.items():
             value.flags.writeable = False
             object.__setattr__(self, name, value)
 
@@ -239,6 +326,74 @@ class LineOfAction:
         """Mesh vector ``h = (n, λp, −n, −λg)`` with ``δ = h·q`` at a sample, shape (8,)."""
         n = self.normal[index]
         return np.concatenate([n, [self.lambda_p[index]], -n, [-self.lambda_g[index]]])
+
+    def friction_vector(self, index: int = 0) -> np.ndarray | None:
+        """``g = (t/s_p, 0, −t/s_p, 0)`` at a sample, shape (8,), or None without sliding.
+
+        The flank friction torques ``T_fp``, ``T_fg`` contribute
+        ``(T_fp + (N_p/N_g)·T_fg)·g`` to the generalized forces on the
+        translations (module docstring).
+        """
+        if self.sliding is None:
+            return None
+        s = self.sliding[index] / self.sliding_speed[index]
+        return np.concatenate([s, [0.0], -s, [0.0]])
+
+
+def _check_unit(name: str, vectors: np.ndarray) -> None:
+    length = np.linalg.norm(vectors, axis=1)
+    bad = np.flatnonzero(~(np.abs(length - 1.0) <= UNIT_TOLERANCE))
+    if bad.size:
+        i = int(bad[0])
+        raise ModelParameterError(
+            f"{name}[{i}] = {vectors[i].tolist()} has length {length[i]:.9g}: "
+            f"must be a unit vector (|n| = 1 within {UNIT_TOLERANCE:g})"
+        )
+
+
+#: Forward rotation axes of pinion and gear in the gear-set frame of contact.deflection.
+PINION_AXIS = np.array([-1.0, 0.0, 0.0])
+GEAR_AXIS = np.array([0.0, 1.0, 0.0])
+
+
+def sliding_direction(mean_point, flank: str) -> tuple[np.ndarray, float]:
+    """Sliding direction of the pinion relative to the gear at the mean point.
+
+    Parameters
+    ----------
+    mean_point : contact.deflection.MeanPoint
+        Mean contact point, axis points and flank normals in the gear-set frame.
+    flank : {"drive", "coast"}
+
+    Returns
+    -------
+    t : numpy.ndarray, shape (3,) [-]
+        Unit vector of the sliding velocity in the tangent plane of the flank.
+    sliding_speed : float [m/rad]
+        ``s_p = |v_s − (v_s·m)·m|``, the sliding speed per unit pinion speed.
+
+    Notes
+    -----
+    Rigid rotation of both members at forward speeds, ``ωg = ωp·N_p/N_g``
+    (the direction does not depend on the speed level)::
+
+        v_s = a_p × (r − o_p) − (N_p/N_g)·a_g × (r − o_g)     (per unit ωp)
+        t = (v_s − (v_s·m)·m) / |v_s − (v_s·m)·m|
+
+    with ``a_p = −x``, ``a_g = +y`` (forward rotation, :mod:`contact.deflection`),
+    ``o_p``, ``o_g`` the axis points ``mean_point.pinion_centre`` and
+    ``gear_centre`` and ``m`` the flank normal. The blank-data mean point is
+    not an exact contact point, so ``v_s·m`` is small but not zero; the
+    projection removes it.
+    """
+    r = mean_point.point
+    ratio = mean_point.pinion_teeth / mean_point.gear_teeth
+    arm = r - mean_point.pinion_centre
+    velocity = np.cross(PINION_AXIS, arm) - ratio * np.cross(GEAR_AXIS, r - mean_point.gear_centre)
+    normal = mean_point.normal(flank)
+    tangential = velocity - (velocity @ normal) * normal
+    speed = float(np.linalg.norm(tangential))
+    return tangential / speed, speed
 
 
 def line_of_action(mean_point, flank: str, lambda_p: float | None = None) -> LineOfAction:
@@ -258,14 +413,16 @@ def line_of_action(mean_point, flank: str, lambda_p: float | None = None) -> Lin
     LineOfAction
         Drive: the pinion tooth's outward normal; coast: the gear tooth's
         (the opposite of the pinion's coast-flank normal), so that the pinion
-        leading is positive on both; ``λg = λp·N_g/N_p``.
+        leading is positive on both; ``λg = λp·N_g/N_p``; the sliding
+        direction of :func:`sliding_direction`.
     """
     normal = mean_point.normal(flank)
     if flank == "coast":
         normal = -normal
     lp = mean_point.pinion_rotation_radius(flank) if lambda_p is None else lambda_p
     ratio = mean_point.gear_teeth / mean_point.pinion_teeth
-    return LineOfAction(normal, lp, lp * ratio, flank)
+    sliding, speed = sliding_direction(mean_point, flank)
+    return LineOfAction(normal, lp, lp * ratio, flank, sliding, speed)
 
 
 @dataclass(frozen=True)
@@ -336,10 +493,12 @@ class Lumped8Parameters:
         Flank friction of the torsional model
         (:class:`drivetrain.torsional.ConstantFriction`,
         :class:`drivetrain.friction.LubricatedFriction`, ...): its torques act
-        on θp and θg with the friction arm of the mesh slice; a refreshed
+        on θp and θg with the friction arm of the mesh slice, and on a line
+        of action with a sliding direction the lumped friction force
+        ``±((T_fp + (N_p/N_g)·T_fg)/s_p)·t`` on the translations (module
+        docstring); a refreshed
         model is evaluated once, at the initial state (the inputs are
-        constant). The translational share of the friction force is not
-        modelled.
+        constant).
     """
 
     pinion_mass: float
@@ -459,10 +618,12 @@ class _LineData:
 
     ``cells[i]`` packs ``(nx, ny, nz, λp)`` at grid point ``i`` and their
     increments to the next grid point (periodic), so the line at cell ``i``
-    and fraction ``u`` is ``cells[i][:4] + u·cells[i][4:]``.
+    and fraction ``u`` is ``cells[i][:4] + u·cells[i][4:]``; ``slides[i]``
+    packs ``t/s_p`` and its increments alike (None without a sliding direction).
     """
 
     cells: list
+    slides: list | None
 
     @classmethod
     def on_grid(cls, loa: LineOfAction, size: int) -> _LineData:
@@ -471,13 +632,33 @@ class _LineData:
                 f"{loa.name}: {loa.size} line-of-action samples; 1 or the mesh slice's {size}"
             )
         values = np.column_stack([np.resize(loa.normal, (size, 3)), np.resize(loa.lambda_p, size)])
-        rows = np.hstack([values, np.roll(values, -1, axis=0) - values])
-        return cls([tuple(row) for row in rows.tolist()])
+        slides = None
+        if loa.sliding is not None:
+            slide = np.resize(loa.sliding / loa.sliding_speed[:, None], (size, 3))
+            slides = _periodic_cells(slide)
+        return cls(_periodic_cells(values), slides)
+
+
+def _periodic_cells(values: np.ndarray) -> list:
+    """Rows of grid values followed by their increments to the next grid point (periodic)."""
+    rows = np.hstack([values, np.roll(values, -1, axis=0) - values])
+    return [tuple(row) for row in rows.tolist()]
 
 
 #: Largest condition number of the change to mesh coordinates; beyond it (two
 #: nearly parallel lines of action) the model keeps the physical coordinates.
 MESH_COORDINATES_CONDITION = 1e6
+#: Relative residual below which a friction vector counts as spanned by the rows before it.
+SPAN_TOLERANCE = 1e-9
+
+
+def _friction_lines(params: Lumped8Parameters) -> tuple[LineOfAction, ...]:
+    """The distinct lines of action whose friction force acts on the translations."""
+    if params.friction is None:
+        return ()
+    drive, coast = params.drive, params.coast_line
+    lines = (drive,) if coast is drive else (drive, coast)
+    return tuple(line for line in lines if line.sliding is not None)
 
 
 def _mesh_coordinates(params: Lumped8Parameters) -> tuple[np.ndarray, int]:
@@ -492,23 +673,27 @@ def _mesh_coordinates(params: Lumped8Parameters) -> tuple[np.ndarray, int]:
     S : numpy.ndarray, shape (8, 8)
         With constant lines of action, the rows are the drive-flank mesh
         vector ``h_d`` (``δ_d = h_d·q``), the coast flank's ``h_c`` unless it is
-        the drive line, the unit rows of θp and θg, then the unit rows of the
+        the drive line, the unit rows of θp and θg, the friction vectors
+        ``g = (t/s_p, 0, −t/s_p, 0)`` of the lines of :func:`_friction_lines`
+        not spanned by the rows before them, then the unit rows of the
         translations that complete a basis (picked one by one for the best
         conditioning). With a varying line of action, or two nearly parallel
         ones (condition number above :data:`MESH_COORDINATES_CONDITION`),
         ``S = I``.
     size : int
         Number of leading coordinates the mesh law reads: 3 (``δ, θp, θg``)
-        or 4 (``δ_d, δ_c, θp, θg``); 8 with ``S = I``.
+        or 4 (``δ_d, δ_c, θp, θg``), plus one per friction row; 8 with ``S = I``.
 
     Notes
     -----
     The equations of motion are invariant under the change: with ``q = T·z``,
     ``T = S⁻¹``, they read ``TᵀMT·z'' + TᵀCT·z' + TᵀKT·z = Tᵀf`` and, because
     ``Tᵀh = e`` for each row ``h`` of ``S``, the mesh force of a flank acts on
-    its own coordinate only and the torques on θp and θg only. Explicit
-    Runge–Kutta steps commute with linear changes of coordinates, so the
-    solution is the same up to rounding; the mesh law needs no dot products.
+    its own coordinate only, the torques on θp and θg only and a friction
+    force on its own coordinate (or, for a spanned friction vector, on the
+    leading coordinates only). Explicit Runge–Kutta steps commute with linear
+    changes of coordinates, so the solution is the same up to rounding; the
+    mesh law needs no dot products.
     """
     identity = np.eye(8)
     drive, coast = params.drive, params.coast_line
@@ -518,6 +703,12 @@ def _mesh_coordinates(params: Lumped8Parameters) -> tuple[np.ndarray, int]:
     if coast is not drive and not np.array_equal(coast.vector(0), rows[0]):
         rows.append(coast.vector(0))
     rows += [identity[3], identity[7]]
+    for line in _friction_lines(params):
+        g = line.friction_vector(0)
+        basis = np.vstack(rows).T
+        residual = g - basis @ np.linalg.lstsq(basis, g, rcond=None)[0]
+        if np.linalg.norm(residual) > SPAN_TOLERANCE * np.linalg.norm(g):
+            rows.append(g)
     size = len(rows)
     free = [0, 1, 2, 4, 5, 6]
     while len(rows) < 8:
@@ -566,8 +757,10 @@ def static_state(params: Lumped8Parameters, mesh: MeshProvider, omega_p: float =
     -------
     Lumped8State
         ``F = T_p/λp`` (with friction the static balance of
-        :func:`drivetrain.torsional.static_mesh_force`), ``u_p = −F·n/k_p`` and
-        ``u_g = +F·n/k_g`` per direction,
+        :func:`drivetrain.torsional.static_mesh_force`), ``u_p = (−F·n +
+        F_fp)/k_p`` and ``u_g = (F·n − F_fp)/k_g`` per direction with the lumped
+        friction force ``F_fp = (T_fp + (N_p/N_g)·T_fg)·t/s_p`` at the given
+        speeds (module docstring),
         ``θg = 0`` and θp such that ``δ = e + e_r ± b + F/k`` on the loaded flank,
         with ``k`` and ``e`` of the first grid point of the mesh slice (as
         :func:`drivetrain.torsional.static_state`).
@@ -585,9 +778,15 @@ def static_state(params: Lumped8Parameters, mesh: MeshProvider, omega_p: float =
         TorsionalInputs(torque, params.gear_torque),
         TorsionalState(0.0, 0.0, omega_p, omega_g),
     )
-    force = static_mesh_force(torque, lp, friction, omega_p, omega_g, flank.friction_arm[0])
-    u_p = -force * n / np.asarray(params.pinion_support_stiffness)
-    u_g = force * n / np.asarray(params.gear_support_stiffness)
+    arm = flank.friction_arm[0]
+    force = static_mesh_force(torque, lp, friction, omega_p, omega_g, arm)
+    load = -force * n  # on the pinion; the gear gets its opposite
+    if friction is not None and loa.sliding is not None:
+        pinion_friction, gear_friction = friction.torques(force, omega_p, omega_g, arm)
+        ratio = params.pinion_teeth / params.gear_teeth
+        load = load + (pinion_friction + ratio * gear_friction) * loa.friction_vector(0)[:3]
+    u_p = load / np.asarray(params.pinion_support_stiffness)
+    u_g = -load / np.asarray(params.gear_support_stiffness)
     offset = params.half_backlash if on_drive else -params.half_backlash
     theta_p = 0.0
     for _ in range(50):  # the runout depends on θp itself; a contraction for A << λp
@@ -691,21 +890,46 @@ class Lumped8Model:
             0.0,
             0.0,
         ]
+        flank_lines = (params.drive, params.coast_line)
+        friction_lines = _friction_lines(params)
         if self._mesh_size == 8:
-            self._force_user_function = self._physical_force(self._mesh_law(shared=False))
+            # the law's coordinates (δ_d, δ_c, θp, θg, then t/s_p·(u_p − u_g) per friction line)
+            slot = {id(line): 4 + i for i, line in enumerate(friction_lines)}
+            pairs = tuple(
+                ((slot[id(line)], 1.0),) if id(line) in slot else () for line in flank_lines
+            )
+            law = self._mesh_law(shared=False, pairs=pairs, extra=len(friction_lines))
+            data = {id(line): d for line, d in zip(flank_lines, self._lines, strict=True)}
+            slides = [data[id(line)].slides for line in friction_lines]
+            self._force_user_function = self._physical_force(law, slides)
         else:
-            self._force_user_function = self._mesh_law(shared=self._mesh_size == 3)
+            shared = np.array_equal(self._forward[1], np.eye(8)[3])
+            jp = 1 if shared else 2
+            pairs = []
+            for line in flank_lines:
+                if line not in friction_lines:
+                    pairs.append(())
+                    continue
+                # Tᵀg on the leading coordinates (zero beyond them, g is spanned by their rows)
+                weights = (self._inverse.T @ line.friction_vector(0))[: self._mesh_size]
+                scale = np.max(np.abs(weights))
+                pairs.append(
+                    tuple((i, w) for i, w in enumerate(weights.tolist()) if abs(w) > 1e-12 * scale)
+                )
+            extra = self._mesh_size - jp - 2
+            self._force_user_function = self._mesh_law(shared, tuple(pairs), extra)
         self._mbs, self._sensors = self._build()
 
     # -- mesh law ----------------------------------------------------------
 
-    def _mesh_law(self, shared: bool):
+    def _mesh_law(self, shared: bool, pairs: tuple, extra: int):
         """Force user function ``force(mbs, t, item, z, z_t)`` in mesh coordinates.
 
-        ``z = (δ_d, δ_c, θp, θg)``, or ``(δ, θp, θg)`` when both flanks share
-        the line of action (``shared``); returns the generalized forces on
-        these coordinates: ``(−F_d, −F_c, T_p, −T_g)``, or ``(−F_d − F_c, T_p,
-        −T_g)``.
+        ``z = (δ_d, δ_c, θp, θg, ...)``, or ``(δ, θp, θg, ...)`` when both
+        flanks share the line of action (``shared``), followed by ``extra``
+        friction coordinates; returns the generalized forces on these
+        coordinates: ``(−F_d, −F_c, T_p, −T_g, 0, ...)``, or ``(−F_d − F_c,
+        T_p, −T_g, 0, ...)``, plus the friction terms.
 
         Each flank is a unilateral spring–damper along its own LOA; both can
         carry load at once (a translation into the tooth space closes both
@@ -717,11 +941,15 @@ class Lumped8Model:
         stiffness, excitation, approach, DTE and index (0 drive, 1 coast) of
         the nearer flank (the coast flank when only it is loaded), the runout
         and the mesh spring energy; and the pinion friction torque and the
-        friction power in ``self._diagnostics[17:19]``.
+        friction power ``−f_friction·ż`` in ``self._diagnostics[17:19]``.
 
-        Flank friction (``self._friction``) adds the torsional model's
+        Flank friction (``self._friction``) gives the torsional model's
         friction torques ``(T_fp, T_fg)`` of each loaded flank, with its arm
-        interpolated in the slice, to the forces on θp and θg.
+        interpolated in the slice: ``T_fp`` acts on θp, ``T_fg`` on θg and
+        ``T_fp + (N_p/N_g)·T_fg`` along the flank's ``pairs`` entry,
+        ``(index, weight)`` pairs of the vector ``Tᵀg`` in these coordinates
+        (empty without a sliding direction), which carries the lumped friction
+        force ``(T_fp + (N_p/N_g)·T_fg)·g``.
         """
         p = self.params
         b = p.half_backlash
@@ -730,10 +958,13 @@ class Lumped8Model:
         # (k, dk, e, de, arm, darm) per cell
         cells_d, cells_c = drive.cells, coast.cells
         friction = None if self._friction is None else self._friction.torques
+        ratio = p.pinion_teeth / p.gear_teeth
         damping_d, damping_c = drive.damping, coast.damping
         cells_per_rad, size = drive.inverse_step, drive.size
         jc = 0 if shared else 1  # coast displacement, pinion and gear angle in z
         jp, jg = jc + 1, jc + 2
+        pairs_d, pairs_c = pairs
+        padding = (0.0,) * extra
         runouts = tuple(
             (r.amplitude, r.phase, jp if r.member == "pinion" else jg) for r in p.runout
         )
@@ -756,7 +987,7 @@ class Lumped8Model:
                 er += amplitude * sin(z[index] + phase)
             record = recording[0]
             delta, c_delta = z[0], z[jc]
-            fd = fc = tfp = tfg = 0.0
+            fd = fc = tfd = tfc = gfd = gfc = 0.0
             if delta > drive_open or record:
                 k, dk, e, de, arm, darm = cells_d[cell]
                 k += u * dk
@@ -765,7 +996,7 @@ class Lumped8Model:
                 if approach > 0.0:
                     fd = k * approach + damping_d * z_t[0]
                     if friction is not None:
-                        tfp, tfg = friction(fd, z_t[jp], z_t[jg], arm + u * darm)
+                        tfd, gfd = friction(fd, z_t[jp], z_t[jg], arm + u * darm)
             if c_delta < coast_open or record:
                 c_k, c_dk, c_e, c_de, c_arm, c_darm = cells_c[cell]
                 c_k += u * c_dk
@@ -774,28 +1005,46 @@ class Lumped8Model:
                 if c_approach > 0.0:
                     fc = damping_c * z_t[jc] - c_k * c_approach
                     if friction is not None:
-                        cfp, cfg = friction(fc, z_t[jp], z_t[jg], c_arm + u * c_darm)
-                        tfp, tfg = tfp + cfp, tfg + cfg
+                        tfc, gfc = friction(fc, z_t[jp], z_t[jg], c_arm + u * c_darm)
+            tfg = gfd + gfc
+            if shared:
+                out = [-fd - fc, tp + tfd + tfc, tfg - tg, *padding]
+            else:
+                out = [-fd, -fc, tp + tfd + tfc, tfg - tg, *padding]
+            slide_d = tfd + ratio * gfd
+            slide_c = tfc + ratio * gfc
+            if slide_d:
+                for i, w in pairs_d:
+                    out[i] += slide_d * w
+            if slide_c:
+                for i, w in pairs_c:
+                    out[i] += slide_c * w
             if record:
                 energy = 0.5 * (k * max(approach, 0.0) ** 2 + c_k * max(c_approach, 0.0) ** 2)
                 if approach <= 0.0 and c_approach > approach:
                     diagnostics[:9] = (fd, fc, c_k, c_e, c_approach, c_delta, 1, er, energy)
                 else:
                     diagnostics[:9] = (fd, fc, k, e, approach, delta, 0, er, energy)
-                diagnostics[17:19] = (tfp, -(tfp * z_t[jp] + tfg * z_t[jg]))
-            if shared:
-                return [-fd - fc, tp + tfp, tfg - tg]
-            return [-fd, -fc, tp + tfp, tfg - tg]
+                power = (tfd + tfc) * z_t[jp] + tfg * z_t[jg]
+                for i, w in pairs_d:
+                    power += slide_d * w * z_t[i]
+                for i, w in pairs_c:
+                    power += slide_c * w * z_t[i]
+                diagnostics[17:19] = (tfd + tfc, -power)
+            return out
 
         return force
 
-    def _physical_force(self, mesh_law):
+    def _physical_force(self, mesh_law, slides: list):
         """Force user function in the physical coordinates ``q`` (a varying line of action).
 
-        Interpolates both lines of action at the pinion angle, forms the mesh
-        coordinates ``(δ_d, δ_c, θp, θg)`` and their rates, applies
-        ``mesh_law`` and maps its forces back, ``f = −F_d·h_d − F_c·h_c + τ``
-        with the torque vector ``τ``. While recording it stores the two lines
+        Interpolates both lines of action, and the friction vectors ``t/s_p``
+        of ``slides`` (the cells of :class:`_LineData` per friction line), at
+        the pinion angle, forms the law's coordinates ``(δ_d, δ_c, θp, θg,
+        ξ...)`` with ``ξ = (t/s_p)·(u_p − u_g)`` and their rates, applies
+        ``mesh_law`` and maps its forces back along the rows, ``f = Σ f_z,i·s_i``
+        with ``s_i`` the rows ``h_d``, ``h_c``, the unit rows of θp and θg and
+        ``g = (t/s_p, 0, −t/s_p, 0)``. While recording it stores the two lines
         in ``self._diagnostics[9:]``.
         """
         p = self.params
@@ -829,10 +1078,19 @@ class Lumped8Model:
                 q_t[3],
                 q_t[7],
             ]
+            directions = []
+            for cells in slides:
+                sx, sy, sz, dsx, dsy, dsz = cells[cell]
+                sx, sy, sz = sx + u * dsx, sy + u * dsy, sz + u * dsz
+                directions.append((sx, sy, sz))
+                z.append(sx * dx + sy * dy + sz * dz)
+                z_t.append(sx * vx + sy * vy + sz * vz)
             if recording[0]:
-                diagnostics[9:] = (nx, ny, nz, lp, cx, cy, cz, cp)
-            gd, gc, torque_p, torque_g = mesh_law(mbs, t, item, z, z_t)
+                diagnostics[9:17] = (nx, ny, nz, lp, cx, cy, cz, cp)
+            gd, gc, torque_p, torque_g, *sliding = mesh_law(mbs, t, item, z, z_t)
             fx, fy, fz = gd * nx + gc * cx, gd * ny + gc * cy, gd * nz + gc * cz
+            for (sx, sy, sz), fs in zip(directions, sliding, strict=True):
+                fx, fy, fz = fx + fs * sx, fy + fs * sy, fz + fs * sz
             torque = gd * lp + gc * cp
             return [fx, fy, fz, torque_p + torque, -fx, -fy, -fz, torque_g - ratio * torque]
 
@@ -977,6 +1235,12 @@ class Lumped8Model:
         stiffness = np.diag(p.support_stiffness_matrix)
         damping = np.diag(p.support_damping_matrix)
         support = stiffness * q + damping * v
+        # the mesh law's translational force on the pinion is −F_d·n_d − F_c·n_c + F_fp
+        friction_force = (
+            generalized[:, 0:3]
+            + diagnostics[:, 0:1] * diagnostics[:, 9:12]
+            + diagnostics[:, 1:2] * diagnostics[:, 13:16]
+        )
         approach = diagnostics[:, 4]
         energy = 0.5 * np.sum(mass * v**2 + stiffness * q**2, axis=1) + diagnostics[:, 8]
         acceleration = (generalized - support) / mass
@@ -1015,6 +1279,7 @@ class Lumped8Model:
             channels[f"gear_{axis}"] = q[:, 4 + k]
             channels[f"pinion_support_force_{axis}"] = support[:, k]
             channels[f"gear_support_force_{axis}"] = support[:, 4 + k]
+            channels[f"pinion_friction_force_{axis}"] = friction_force[:, k]
         return channels
 
     def _result(self, channels: dict, status: str, message: str, steps: int, wall: float):

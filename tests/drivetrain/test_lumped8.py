@@ -4,7 +4,9 @@ Rigid-support limit against the torsional model, static support deflections
 and their signs on both flanks (also with a line of action varying over the
 mesh period), the physical-coordinate path against the mesh-coordinate one,
 a free support mode with both schemes, energy conservation and dissipation,
-the runout excitation, the LOA acceleration output and bad input.
+the runout excitation, the LOA acceleration output, the translational share
+of the flank friction (sliding direction, static balance, moment about the
+pinion axis, friction power, energy balance) and bad input.
 """
 
 import math
@@ -12,14 +14,19 @@ import types
 
 import numpy as np
 import pytest
+from scipy.integrate import cumulative_simpson
 
+from contact.deflection import default_axle
 from drivetrain.lumped8 import (
+    GEAR_AXIS,
+    PINION_AXIS,
     LineOfAction,
     Lumped8Model,
     Lumped8Parameters,
     Lumped8State,
     Runout,
     line_of_action,
+    sliding_direction,
     static_state,
 )
 from drivetrain.simulation import run_model
@@ -46,6 +53,25 @@ STEP = 2 * math.pi / NP / N_ANGLE
 PHASE = NP * np.arange(N_ANGLE) * STEP  # mesh phase on the grid
 DRIVE_NORMAL = np.array([-0.7569, -0.0293, -0.6529]) / np.linalg.norm([-0.7569, -0.0293, -0.6529])
 COAST_NORMAL = np.array([0.4247, 0.6272, 0.6529]) / np.linalg.norm([0.4247, 0.6272, 0.6529])
+
+
+MEAN_POINT = default_axle("mohammadpour2014_13x36").mean_point  # the 13:36 pair
+
+
+def mean_point_lines(sliding=True):
+    """Drive and coast lines of the 13:36 mean point (radius LP), with or without sliding."""
+    lines = [line_of_action(MEAN_POINT, flank, LP) for flank in ("drive", "coast")]
+    if sliding:
+        return dict(drive=lines[0], coast=lines[1])
+    bare = [LineOfAction(x.normal, x.lambda_p, x.lambda_g, x.name) for x in lines]
+    return dict(drive=bare[0], coast=bare[1])
+
+
+def sliding_velocity(omega_p, omega_g):
+    """Velocity of the pinion relative to the gear at the mean point [m/s] (rigid rotations)."""
+    r = MEAN_POINT.point
+    pinion = omega_p * np.cross(PINION_AXIS, r - MEAN_POINT.pinion_centre)
+    return pinion - omega_g * np.cross(GEAR_AXIS, r - MEAN_POINT.gear_centre)
 
 
 def mesh_slice(stiffness, excitation=0.0, friction_arm=0.0):
@@ -75,10 +101,14 @@ def params(**overrides):
     return Lumped8Parameters(**values)
 
 
-@pytest.mark.parametrize("friction", [None, ConstantFriction(0.08)])
-def test_stiff_supports_reproduce_the_torsional_dte_within_one_percent(friction):
+@pytest.mark.parametrize(
+    "friction, lines",
+    [(None, {}), (ConstantFriction(0.08), {}), (ConstantFriction(0.08), mean_point_lines())],
+)
+def test_stiff_supports_reproduce_the_torsional_dte_within_one_percent(friction, lines):
     # with flank friction both models take the same friction torques (arm varying with
-    # the mesh phase): the DTE and the friction loss agree as well
+    # the mesh phase): the DTE and the friction loss agree as well, also when the
+    # friction force acts on the (stiff) supports
     torque, mesh_hz = 60.0, 300.0
     stiffness = K0 * (1 + 0.2 * np.cos(PHASE) + 0.05 * np.sin(2 * PHASE))
     excitation = 3e-6 * np.sin(PHASE + 0.4)
@@ -108,6 +138,7 @@ def test_stiff_supports_reproduce_the_torsional_dte_within_one_percent(friction)
         pinion_torque=torque,
         gear_torque=torque * NG / NP,
         **common,
+        **lines,
     )
     ds = Lumped8Model(lumped, mesh, static_state(lumped, mesh, omega), settings).run(0.02).ds
     np.testing.assert_allclose(ds.t.values, reference.t.values, atol=1e-12)
@@ -127,6 +158,17 @@ def test_stiff_supports_reproduce_the_torsional_dte_within_one_percent(friction)
         np.testing.assert_allclose(
             ds.friction_torque.values, reference.friction_torque.values, atol=0.02 * 0.08 * torque
         )
+    friction_force = np.linalg.norm(
+        [ds[f"pinion_friction_force_{a}"].values for a in "xyz"], axis=0
+    ).mean()
+    if lines:  # Coulomb hook (T_fg = 0): |T_fp|/s_p, about 0.08 * 2900 N * 4 mm / 12 mm = 80 N
+        speed = lumped.drive.sliding_speed[0]
+        assert friction_force == pytest.approx(
+            np.mean(np.abs(ds.friction_torque.values)) / speed, rel=1e-9
+        )
+        assert friction_force > 40.0
+    else:
+        assert friction_force < 1e-9
 
 
 @pytest.mark.parametrize("torque", [80.0, -80.0])
@@ -163,17 +205,21 @@ def test_static_support_deflection_pushes_pinion_against_and_gear_along_the_norm
 
 def sampled(loa):
     """The same line of action given on every point of the mesh grid (a varying LOA)."""
+    sliding = None if loa.sliding is None else np.tile(loa.sliding, (N_ANGLE, 1))
+    speed = None if loa.sliding is None else np.full(N_ANGLE, loa.sliding_speed[0])
     return LineOfAction(
         np.tile(loa.normal, (N_ANGLE, 1)),
         np.full(N_ANGLE, loa.lambda_p[0]),
         np.full(N_ANGLE, loa.lambda_g[0]),
         loa.name,
+        sliding,
+        speed,
     )
 
 
-def loaded_run(p, duration=0.01):
+def loaded_run(p, duration=0.01, friction_arm=0.0):
     stiffness = K0 * (1 + 0.2 * np.cos(PHASE))
-    mesh = FixedMesh(mesh_slice(stiffness, 2e-6 * np.sin(PHASE + 0.3)))
+    mesh = FixedMesh(mesh_slice(stiffness, 2e-6 * np.sin(PHASE + 0.3), friction_arm))
     settings = IntegrationSettings(step_s=1e-5, store_period_s=1e-4)
     start = static_state(p, mesh, 2 * math.pi * 40)
     return Lumped8Model(p, mesh, start, settings).run(duration).ds
@@ -197,6 +243,29 @@ def test_line_of_action_sampled_over_the_mesh_period_reproduces_the_constant_one
     for name in ("dte", "mesh_force", "pinion_x", "gear_z", "relative_loa_acceleration"):
         reference = constant[name].values
         np.testing.assert_allclose(varying[name].values, reference, atol=1e-8 * np.ptp(reference))
+
+
+@pytest.mark.parametrize("torque", [60.0, -60.0])
+def test_sampled_line_of_action_carries_the_same_friction_force_as_the_constant_one(torque):
+    # mesh coordinates with a friction coordinate against the physical-coordinate path
+    common = dict(
+        damping_ratio=0.05,
+        pinion_torque=torque,
+        gear_torque=torque * NG / NP,
+        friction=ConstantFriction(0.08),
+    )
+    lines = mean_point_lines()
+    constant = loaded_run(params(**common, **lines), friction_arm=12e-3)
+    varying = loaded_run(
+        params(**common, **{k: sampled(v) for k, v in lines.items()}), friction_arm=12e-3
+    )
+    assert np.min(np.abs(constant.pinion_friction_force_z.values)) > 10.0
+    for name in ("dte", "mesh_force", "pinion_x", "gear_z", "pinion_friction_force_z"):
+        reference = constant[name].values
+        np.testing.assert_allclose(varying[name].values, reference, atol=1e-8 * np.ptp(reference))
+    np.testing.assert_allclose(
+        varying.friction_power.values, constant.friction_power.values, rtol=1e-9
+    )
 
 
 def test_nearly_parallel_flank_lines_act_as_one_shared_line():
@@ -367,6 +436,19 @@ def test_line_of_action_must_be_a_unit_vector_with_conjugate_radii():
         params(drive=LineOfAction(DRIVE_NORMAL, LP, 2.0 * LP, "drive"))
 
 
+def test_sliding_direction_must_be_a_unit_tangent_with_a_positive_speed():
+    tangent = np.cross(DRIVE_NORMAL, [0.0, 1.0, 0.0])
+    tangent /= np.linalg.norm(tangent)
+    with pytest.raises(ModelParameterError, match="give both or neither"):
+        LineOfAction(DRIVE_NORMAL, LP, LG, "drive", sliding=tangent)
+    with pytest.raises(ModelParameterError, match=r"drive.sliding\[0\].*unit vector"):
+        LineOfAction(DRIVE_NORMAL, LP, LG, "drive", 1.1 * tangent, 0.02)
+    with pytest.raises(ModelParameterError, match="orthogonal to the normal"):
+        LineOfAction(DRIVE_NORMAL, LP, LG, "drive", DRIVE_NORMAL, 0.02)
+    with pytest.raises(ModelParameterError, match="sliding_speed"):
+        LineOfAction(DRIVE_NORMAL, LP, LG, "drive", tangent, -0.02)
+
+
 def test_diverging_integration_returns_failed_result_with_finite_partial_series():
     # h = 4e-4 s against support and mesh modes near 1-3 kHz: RK4 is unstable
     torque = 50.0
@@ -395,3 +477,154 @@ def test_line_of_action_from_the_mean_point_is_positive_for_the_leading_pinion(f
     assert loa.lambda_p[0] > 0.0
     assert loa.lambda_g[0] == pytest.approx(loa.lambda_p[0] * NG / NP, rel=1e-15)
     assert line_of_action(mean_point, flank, lambda_p=0.0209).lambda_p[0] == 0.0209
+
+
+# ---------------------------------------------------------------------------
+# Translational share of the flank friction
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("axle", ["mohammadpour2014_13x36", "seed000_commercial_axle"])
+@pytest.mark.parametrize("flank", ["drive", "coast"])
+def test_sliding_direction_is_the_unit_tangential_sliding_velocity(axle, flank):
+    mean_point = default_axle(axle).mean_point
+    t, speed = sliding_direction(mean_point, flank)
+    normal = mean_point.normal(flank)
+    r = mean_point.point
+    ratio = mean_point.pinion_teeth / mean_point.gear_teeth
+    v = np.cross(PINION_AXIS, r - mean_point.pinion_centre) - ratio * np.cross(
+        GEAR_AXIS, r - mean_point.gear_centre
+    )
+    tangential = v - (v @ normal) * normal
+    assert np.linalg.norm(t) == pytest.approx(1.0, abs=1e-14)
+    assert abs(t @ normal) < 1e-14
+    assert t @ v == pytest.approx(np.linalg.norm(tangential), rel=1e-12)  # along, not against
+    assert speed == pytest.approx(np.linalg.norm(tangential), rel=1e-12)
+    # the sliding at the mean point is mostly lengthwise: of the order of the pinion's
+    # mean radius times the difference of the spiral-angle sines (13:36: ~12 mm per rad)
+    assert 0.1 * LP < speed < LP
+    # the pinion surface moves along +t: a force against t brakes the pinion
+    assert np.cross(r - mean_point.pinion_centre, t) @ PINION_AXIS > 0.0
+
+
+def friction_run(friction, torque, omega_p, duration=0.1, settle=False, arm=12e-3):
+    """Damped run at a constant mesh (k = K0, arm ``arm``) with torques balanced with friction.
+
+    ``settle`` starts from the balance without the friction force on the supports.
+    Returns the dataset, the parameters, the analytic mesh force ``F`` of the
+    pinion balance ``0 = T − λp·F + T_fp`` with ``T_fp = −μ|F|·arm`` and the mesh.
+    """
+    mu = friction.coefficient
+    mesh = FixedMesh(mesh_slice(K0, 0.0, arm))
+    force = torque / (LP + mu * arm * math.copysign(1.0, torque))
+    values = dict(
+        pinion_torque=torque,
+        gear_torque=LG * force,
+        damping_ratio=0.3,
+        pinion_support_damping=(4e3,) * 3,
+        gear_support_damping=(8e3,) * 3,
+        friction=friction,
+        **mean_point_lines(),
+    )
+    p = params(**values)
+    bare = params(**{**values, **mean_point_lines(sliding=False)})
+    start = static_state(bare if settle else p, mesh, omega_p)
+    settings = IntegrationSettings(step_s=1e-5, store_period_s=1e-4)
+    ds = Lumped8Model(p, mesh, start, settings).run(duration).ds
+    return ds, p, force, mesh
+
+
+@pytest.mark.parametrize("torque", [80.0, -80.0])
+def test_supports_carry_the_mesh_force_and_the_friction_force_in_steady_running(torque):
+    # statics of the pinion: K_p·u_p = −F·n + F_fp. With the hook's arm equal to the mean
+    # point's sliding per unit speed the Coulomb hook dissipates μ|F| times the sliding
+    # speed, so the lumped force is Coulomb's: F_fp = −μ|F|·t (T_fp = −μ|F|·arm, T_fg = 0)
+    mu, omega = 0.1, 2 * math.pi * 40
+    line = mean_point_lines()["drive" if torque > 0 else "coast"]
+    t, arm = line.sliding[0], line.sliding_speed[0]
+    ds, p, force, mesh = friction_run(ConstantFriction(mu), torque, omega, settle=True, arm=arm)
+    ds = ds.isel(t=slice(-50, None))
+    friction = -mu * abs(force) * t
+    expected = -force * line.normal[0] + friction
+    support_p = np.array([ds[f"pinion_support_force_{a}"].values.mean() for a in "xyz"])
+    support_g = np.array([ds[f"gear_support_force_{a}"].values.mean() for a in "xyz"])
+    scale = np.linalg.norm(expected)
+    assert np.linalg.norm(support_p - expected) < 1e-3 * scale
+    assert np.linalg.norm(support_g + expected) < 1e-3 * scale
+    assert ds.mesh_force.values.mean() == pytest.approx(force, rel=1e-4)
+    # the friction share is well resolved: mu = 0.1 of the normal force
+    assert np.linalg.norm(friction) > 30.0 * 1e-3 * scale
+    measured = np.array([ds[f"pinion_friction_force_{a}"].values.mean() for a in "xyz"])
+    np.testing.assert_allclose(measured, friction, rtol=1e-4)
+    # the closed-form static state is this equilibrium
+    closed = static_state(p, mesh, omega)
+    u_p = np.array([ds[f"pinion_{a}"].values.mean() for a in "xyz"])
+    np.testing.assert_allclose(closed.q[:3], u_p, rtol=1e-3)
+
+
+@pytest.mark.parametrize("torque", [60.0, -60.0])
+def test_friction_force_opposes_sliding_and_dissipates_the_hooks_power(torque):
+    ds, p, _, _ = friction_run(ConstantFriction(0.08), torque, 2 * math.pi * 30, duration=0.02)
+    force = np.stack([ds[f"pinion_friction_force_{a}"].values for a in "xyz"], axis=1)
+    speeds = zip(ds.pinion_speed.values, ds.gear_speed.values, strict=True)
+    sliding = np.array([sliding_velocity(wp, wg) for wp, wg in speeds])
+    line = p.drive if torque > 0 else p.coast
+    normal = line.normal[0]
+    tangential = sliding - np.outer(sliding @ normal, normal)
+    power = -np.einsum("ij,ij->i", force, tangential)
+    assert np.all(power > 0.0)  # friction takes energy out of the sliding
+    # at the nominal ratio the lumped force dissipates the hook's friction power
+    # (Coulomb hook: T_fg = 0, P_f = −T_fp·ωp) at the mean point's sliding speed
+    omega_p = ds.pinion_speed.values
+    nominal = np.array([sliding_velocity(wp, wp * NP / NG) for wp in omega_p])
+    nominal -= np.outer(nominal @ normal, normal)
+    np.testing.assert_allclose(
+        -np.einsum("ij,ij->i", force, nominal), -ds.friction_torque.values * omega_p, rtol=1e-9
+    )
+    assert np.all(ds.friction_torque.values < 0.0)
+
+
+def test_without_friction_the_sliding_direction_changes_nothing_and_zero_mu_only_rounds():
+    torque = 60.0
+    common = dict(damping_ratio=0.05, pinion_torque=torque, gear_torque=torque * NG / NP)
+    bare = loaded_run(params(**common, **mean_point_lines(sliding=False)))
+    sliding = loaded_run(params(**common, **mean_point_lines()))
+    for name in bare.data_vars:
+        np.testing.assert_array_equal(sliding[name].values, bare[name].values, err_msg=name)
+    # mu = 0 adds a friction coordinate to the mesh coordinates: rounding differences only
+    zero = loaded_run(params(**common, friction=ConstantFriction(0.0), **mean_point_lines()))
+    for name in ("dte", "mesh_force", "pinion_x", "gear_y", "relative_loa_acceleration"):
+        reference = bare[name].values
+        np.testing.assert_allclose(zero[name].values, reference, atol=1e-9 * np.ptp(reference))
+    assert np.all(zero.friction_power.values == 0.0)
+    assert np.max(np.abs(zero.pinion_friction_force_x.values)) < 1e-9
+
+
+def test_energy_balance_with_flank_friction_closes():
+    # undamped, perturbed from the steady friction balance: E + ∫P_f dt − W stays constant,
+    # P_f including the work of the friction force on the translations
+    mu, arm, torque, omega = 0.08, 12e-3, 50.0, 2 * math.pi * 40
+    mesh = FixedMesh(mesh_slice(K0, 0.0, arm))
+    force = torque / (LP + mu * arm)
+    p = params(
+        pinion_torque=torque,
+        gear_torque=LG * force,
+        friction=ConstantFriction(mu),
+        **mean_point_lines(),
+    )
+    rest = static_state(p, mesh, omega)
+    start = Lumped8State(
+        q=np.add(rest.q, [1e-6, -2e-6, 1.5e-6, 0, -1e-6, 2e-6, 0.5e-6, 0]), v=rest.v
+    )
+    settings = IntegrationSettings(step_s=2e-6, store_period_s=2e-6)
+    ds = Lumped8Model(p, mesh, start, settings).run(0.02).ds
+    assert np.all(ds.in_contact.values == 1)
+    t = ds.t.values
+    work = torque * ds.pinion_angle.values - p.gear_torque * ds.gear_angle.values
+    loss = cumulative_simpson(ds.friction_power.values, x=t, initial=0.0)
+    total = ds.mechanical_energy.values + loss - work
+    kinetic = 0.5 * (IP * ds.pinion_speed.values**2 + IG * ds.gear_speed.values**2)
+    translational = np.stack([ds[f"pinion_friction_force_{a}"].values for a in "xyz"], axis=1)
+    assert np.ptp(np.linalg.norm(translational, axis=1)) > 1.0  # the friction force vibrates
+    assert loss[-1] > 5.0  # about 0.08 * 2300 N * 12 mm * 250 rad/s * 0.02 s = 11 J
+    assert np.ptp(total) < 1e-5 * np.ptp(kinetic)
