@@ -7,7 +7,8 @@ computes the MeshTable with :func:`contact.tables_builder.build_mesh_table`
 
 1. the conjugate pinion meshes with zero unloaded TE (< 1e-3 arcsec), both flanks;
 2. the table's unloaded TE follows the continuous TCA within 8 % of its
-   peak-to-peak (the contact cells' discretisation);
+   peak-to-peak (the contact cells' discretisation), compared without the gear
+   set's ``[relief]`` (the TCA meshes the generated surfaces);
 3. the mean mesh stiffness per effective face width at the nominal torque lies
    in 10–30 N/(mm·µm) (ISO 10300: about 20);
 4. mean stiffness, loaded contact ratio and loaded pattern area rise with the
@@ -30,6 +31,7 @@ Run from the repository root::
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import time
 import warnings
@@ -110,7 +112,15 @@ def check(name: str) -> tuple[dict, object]:
         checks[f"{flank}: conjugate pair max |TE| = {te:.2e} arcsec < 1e-3"] = te < 1e-3
         tca = unloaded_tca(geometry, flank)
         reference = tca.transmission_error(ds.angle.values)["te"]
-        error = np.abs(ds.unloaded_te.sel(flank=flank).values - reference).max()
+        # the TCA meshes the generated surfaces: compare the cells' unloaded TE of the
+        # same flank without the gear set's [relief], which the TCA does not carry
+        model = result.models[flank]
+        bare = dataclasses.replace(model, relief=np.zeros_like(model.relief))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", EdgeContactWarning)
+            plain = compute_flank(bare, [1.0])  # its unloaded TE does not depend on the torque
+        unrelieved = -plain.unloaded_te_loa / plain.lambda_g  # as the table's unloaded_te
+        error = np.abs(unrelieved - reference).max()
         share = error / np.ptp(reference)
         checks[f"{flank}: unloaded TE vs TCA {100 * share:.1f} % of p-p < 8 %"] = share < 0.08
         rows = {row["torque_Nm"]: row for row in result.summary["flanks"][flank]}

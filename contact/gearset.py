@@ -16,6 +16,9 @@ every dataclass below holds SI values (m, rad). Tables:
     when absent they are derived (:mod:`contact.machine`).
 ``[easeoff]`` (optional)
     :class:`EaseOffSpec`, seed-002 ease-off design parameters.
+``[relief]`` (optional)
+    :class:`ReliefSpec`, root, tip and end relief of the pinion flanks that
+    the loaded contact adds to the generated surfaces.
 
 Flank convention: ``drive`` is the pinion concave / gear convex flank pair,
 ``coast`` the pinion convex / gear concave pair (ISO 23509 naming).
@@ -40,6 +43,7 @@ __all__ = [
     "SynthesisSpec",
     "MachineSettings",
     "EaseOffSpec",
+    "ReliefSpec",
     "GearSet",
     "read_gearset",
     "to_file_units",
@@ -357,6 +361,74 @@ class EaseOffSpec:
 
 
 @dataclass(frozen=True)
+class ReliefSpec:
+    """Profile and end relief of both pinion flanks on top of the generated surfaces (SI).
+
+    Each relief is a parabola in the tooth height (root and tip) or in the cone
+    distance (ends) that starts with zero slope and removes ``amount`` at the
+    flank edge; :func:`contact.tables_builder.pinion_relief` gives the normal
+    depth removed at a point, which the loaded contact adds to the separations.
+
+    Attributes
+    ----------
+    root_relief : float [m]
+        Depth removed at the working-depth limit of the pinion (dedendum less
+        the clearance: where the gear's tip edge meets it). Key ``pinion_root_relief_um``.
+    root_relief_height : float [m]
+        Height above that limit over which the root relief runs out. Key
+        ``pinion_root_relief_height_mm``.
+    tip_relief : float [m]
+        Depth removed at the pinion's face cone (its tip edge). Key ``pinion_tip_relief_um``.
+    tip_relief_height : float [m]
+        Height below the face cone over which it runs out. Key ``pinion_tip_relief_height_mm``.
+    end_relief : float [m]
+        Depth removed at the toe and heel ends of the face width. Key ``end_relief_um``.
+    end_relief_length : float [m]
+        Cone-distance length from each end over which it runs out. Key ``end_relief_length_mm``.
+
+    Notes
+    -----
+    A root relief of the generated member is what a blade with a tip
+    protuberance (Gleason "Toprem") cuts, and profile and end relief keep a
+    loaded contact off the tooth edges where the flanks of an unrelieved pair
+    meet the mate's tip edge; the amounts are design choices of the order of the
+    elastic approach at the load where edge contact is to begin.
+    """
+
+    root_relief: float = _f("pinion_root_relief_um", default=0.0, ge=0.0)
+    root_relief_height: float = _f("pinion_root_relief_height_mm", default=0.0, ge=0.0)
+    tip_relief: float = _f("pinion_tip_relief_um", default=0.0, ge=0.0)
+    tip_relief_height: float = _f("pinion_tip_relief_height_mm", default=0.0, ge=0.0)
+    end_relief: float = _f("end_relief_um", default=0.0, ge=0.0)
+    end_relief_length: float = _f("end_relief_length_mm", default=0.0, ge=0.0)
+
+    def __post_init__(self):
+        _check(self)
+        for amount, extent, akey, ekey, unit in (
+            (
+                "root_relief",
+                "root_relief_height",
+                "pinion_root_relief_um",
+                "pinion_root_relief_height_mm",
+                MM,
+            ),
+            (
+                "tip_relief",
+                "tip_relief_height",
+                "pinion_tip_relief_um",
+                "pinion_tip_relief_height_mm",
+                MM,
+            ),
+            ("end_relief", "end_relief_length", "end_relief_um", "end_relief_length_mm", MM),
+        ):
+            if getattr(self, amount) > 0.0 and not getattr(self, extent) > 0.0:
+                raise SpecError(
+                    f"{ekey} = {getattr(self, extent) / unit:g}: out of range; allowed: > 0 "
+                    f"when {akey} = {getattr(self, amount) / UM:g} > 0"
+                )
+
+
+@dataclass(frozen=True)
 class GearSet:
     """A complete gear-set specification (SI)."""
 
@@ -369,6 +441,7 @@ class GearSet:
     pinion_machine_drive: MachineSettings | None = None
     pinion_machine_coast: MachineSettings | None = None
     easeoff: EaseOffSpec | None = None
+    relief: ReliefSpec | None = None
     description: str = ""
     source: str = ""
     source_file: str | None = None
@@ -431,7 +504,17 @@ def read_gearset(path: str | PathLike) -> GearSet:
         data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as err:
         raise SpecError(f"{path}: not valid TOML: {err}") from None
-    top = {"name", "description", "source", "blank", "cutter", "synthesis", "machine", "easeoff"}
+    top = {
+        "name",
+        "description",
+        "source",
+        "blank",
+        "cutter",
+        "synthesis",
+        "machine",
+        "easeoff",
+        "relief",
+    }
     for key in data:
         if key not in top:
             near = difflib.get_close_matches(key, list(top), n=1, cutoff=0.5)
@@ -460,6 +543,7 @@ def read_gearset(path: str | PathLike) -> GearSet:
         pinion_machine_drive=optional(pinion.get("drive"), MachineSettings, "machine.pinion.drive"),
         pinion_machine_coast=optional(pinion.get("coast"), MachineSettings, "machine.pinion.coast"),
         easeoff=optional(data.get("easeoff"), EaseOffSpec, "easeoff"),
+        relief=optional(data.get("relief"), ReliefSpec, "relief"),
         source_file=str(path),
     )
 

@@ -68,6 +68,7 @@ import numpy as np
 from contact.errors import SpecError, unknown_name_error
 from contact.fe_tooth import FlankCompliance, ToothMeshSettings, tooth_compliance
 from contact.flank import FlankCells, ToothGeometry
+from contact.gearset import to_file_units
 from contact.halfspace import cell_influence_matrix
 from contact.ltca import (
     ContactCandidates,
@@ -103,6 +104,7 @@ __all__ = [
     "compute_flank",
     "flank_model",
     "hypoid_tooth",
+    "pinion_relief",
     "solve_angle",
 ]
 
@@ -292,6 +294,10 @@ class FlankModel:
         Reduced modulus E' of the pair.
     fe_seconds : float [s]
         Wall time of the FE compliance (cache read or build).
+    relief : ndarray (m,) [m]
+        Depth removed from the pinion flank at the cells by the gear set's
+        ``[relief]`` (:func:`pinion_relief`; zeros without it), added to every
+        separation.
     """
 
     geometry: HypoidGeometry
@@ -307,6 +313,7 @@ class FlankModel:
     lambda_p: float
     e_reduced: float
     fe_seconds: float
+    relief: np.ndarray
 
     @property
     def sign(self) -> int:
@@ -332,6 +339,57 @@ class FlankModel:
     def effective_face_width(self) -> float:
         """ISO 10300 effective face width 0.85 b of the gear [m]."""
         return EFFECTIVE_FACE_WIDTH_FACTOR * self.geometry.gearset.blank.gear_face_width
+
+
+def pinion_relief(spec, section, points) -> np.ndarray:
+    """Depth removed from the pinion flank by root, tip and end relief [m].
+
+    Parameters
+    ----------
+    spec : contact.gearset.ReliefSpec or None
+        Amounts and extents; None gives zeros.
+    section : contact.surfaces.AxialSection
+        The pinion's axial section (``HypoidGeometry.pinion_section``).
+    points : array_like (..., 3) [m]
+        Points of the pinion flank in its body frame.
+
+    Returns
+    -------
+    ndarray (...) [m]
+        ``δ = C_r <1 − (h − h_w)/L_r>² + C_t <1 − (h_a − h)/L_t>²
+        + C_e (<1 − (R − R_i)/L_e>² + <1 − (R_e − R)/L_e>²)`` with
+        ``<x> = max(x, 0)``, ``(R, h)`` the cone distance and height of the
+        point in the axial section (:func:`contact.tca.cone_coordinates`),
+        ``h_w = −h_f + c`` the working-depth limit, ``h_a`` the face cone and
+        ``R_i``, ``R_e`` the inner and outer cone distances at the point's
+        section.
+
+    Notes
+    -----
+    Each term is a parabola that leaves the generated flank with zero slope
+    and removes its amount ``C`` at the edge (root: the working-depth limit,
+    where the gear's tip edge meets the pinion; tip: the pinion's face cone;
+    ends: toe and heel). The relief is a normal depth on the pinion, so it adds
+    to the separation of the pinion's cell from its mate to first order in
+    ``δ`` (micrometres against millimetre curvature radii).
+    """
+    points = np.asarray(points, dtype=float)
+    if spec is None:
+        return np.zeros(points.shape[:-1])
+    big_r, h = cone_coordinates(section, points)
+
+    def ramp(amount, distance, extent):
+        if amount == 0.0:
+            return 0.0
+        return amount * np.maximum(1.0 - distance / extent, 0.0) ** 2
+
+    working = -section.dedendum(big_r) + section.clearance
+    return (
+        ramp(spec.root_relief, h - working, spec.root_relief_height)
+        + ramp(spec.tip_relief, section.addendum(big_r) - h, spec.tip_relief_height)
+        + ramp(spec.end_relief, big_r - section.inner_cone_distance, spec.end_relief_length)
+        + ramp(spec.end_relief, section.outer_cone_distance - big_r, spec.end_relief_length)
+    ) + np.zeros(big_r.shape)
 
 
 def mean_point_rotation_radius(geometry: HypoidGeometry) -> float:
@@ -413,6 +471,7 @@ def flank_model(
         lambda_p=mean_point_rotation_radius(geometry),
         e_reduced=float(reduced_modulus(s.young, s.poisson, s.young, s.poisson)),
         fe_seconds=fe_seconds,
+        relief=pinion_relief(geometry.gearset.relief, geometry.pinion_section, cells.centers),
     )
 
 
@@ -469,7 +528,7 @@ def _mesh_state(model: FlankModel, angle: float, geometry: HypoidGeometry) -> _M
         geometry=geometry,
         pairs=pairs[keep],
         rolls=rolls[keep],
-        distance=np.where(valid, sep.distance, np.inf)[keep],
+        distance=np.where(valid, sep.distance + model.relief, np.inf)[keep],
         point=sep.point[keep],
         normal=sep.normal[keep],
         gear_point=sep.gear_point[keep],
@@ -1395,6 +1454,9 @@ def build_mesh_table(
         "effective_face_width_m": float(first.effective_face_width),
         "misalignment_json": mis_json,
         "settings_json": json.dumps(settings.to_dict(), sort_keys=True),
+        "relief_json": json.dumps(
+            {} if spec.relief is None else to_file_units(spec.relief), sort_keys=True
+        ),
         "edge_contact_threshold": float(settings.edge_load_share),
         "contact_frame": (
             "S_h of contact.surfaces: gear frame at zero gear rotation, z along the gear axis "

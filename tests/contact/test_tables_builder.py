@@ -5,6 +5,7 @@ grid, FE cache in a temporary folder) serves most tests; the resolution study be
 defaults is in the report of issue 4 and ``benchmarks/bench_tables.py``.
 """
 
+import dataclasses
 import json
 import math
 import warnings
@@ -43,12 +44,16 @@ SETTINGS = TableSettings(
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
+    # the preset's generated surfaces without its [relief]: the unloaded TCA meshes these
+    # surfaces, and unrelieved they load the gear's tip edge (tests/contact/test_relief.py
+    # covers the relief)
+    spec = dataclasses.replace(load_gearset(GEARSET), relief=None)
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("HYPOID_CACHE_DIR", str(tmp_path_factory.mktemp("fe-cache")))
-        geometry = build_geometry(load_gearset(GEARSET))
+        geometry = build_geometry(spec)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            result = build_mesh_table(GEARSET, TORQUES, settings=SETTINGS, geometry=geometry)
+            result = build_mesh_table(spec, TORQUES, settings=SETTINGS, geometry=geometry)
         yield geometry, result, caught
 
 
@@ -183,8 +188,6 @@ def test_contact_pushed_off_the_flanks_raises_naming_the_angle(built):
 
 
 def test_failed_geometry_raises_an_error_naming_the_gear_set():
-    import dataclasses
-
     spec = load_gearset(GEARSET)
     bad = dataclasses.replace(spec, blank=dataclasses.replace(spec.blank, addendum_factor=1.6))
     with pytest.raises(

@@ -1,0 +1,165 @@
+"""Root, tip and end relief of the pinion flanks in the loaded contact ([relief] of a gear set)."""
+
+import dataclasses
+import json
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from contact.errors import SpecError
+from contact.fe_tooth import ToothMeshSettings
+from contact.gearset import ReliefSpec, read_gearset
+from contact.gearsets import load_gearset
+from contact.surfaces import build_geometry
+from contact.tables_builder import (
+    EdgeContactWarning,
+    TableSettings,
+    build_mesh_table,
+    flank_model,
+    pinion_relief,
+    solve_angle,
+)
+
+GEARSET = "mohammadpour2014_13x36"
+SETTINGS = TableSettings(
+    angles=4,
+    fe_mesh=ToothMeshSettings(n_profile=6, n_thickness=2, n_length=8),
+    profile_stations=5,
+    length_stations=7,
+)
+RELIEF = ReliefSpec(
+    root_relief=30e-6,
+    root_relief_height=2e-3,
+    tip_relief=20e-6,
+    tip_relief_height=1.5e-3,
+    end_relief=10e-6,
+    end_relief_length=3e-3,
+)
+
+
+@pytest.fixture(scope="module")
+def geometry():
+    spec = dataclasses.replace(load_gearset(GEARSET), relief=None)
+    return build_geometry(spec)
+
+
+def _points(section, big_r, h):
+    """Body-frame points of the axial section at cone distances ``big_r`` and heights ``h``."""
+    rho, z = section.point(np.asarray(big_r, float), np.asarray(h, float))
+    phi = 0.3
+    return np.stack([rho * math.cos(phi), rho * math.sin(phi), z], -1)
+
+
+def test_root_and_tip_relief_are_parabolas_that_remove_their_amount_at_the_edges(geometry):
+    section = geometry.pinion_section
+    big_r = np.full(5, section.mean_cone_distance)
+    working = -section.dedendum(big_r[0]) + section.clearance
+    top = section.addendum(big_r[0])
+    spec = dataclasses.replace(RELIEF, end_relief=0.0)
+    # root: C at the working-depth limit, C/4 half-way, zero at its height and above
+    h = working + np.array([0.0, 0.5, 1.0, 1.5, 0.25]) * spec.root_relief_height
+    relief = pinion_relief(spec, section, _points(section, big_r, h))
+    expected = spec.root_relief * np.array([1.0, 0.25, 0.0, 0.0, 0.5625])
+    np.testing.assert_allclose(relief, expected, rtol=1e-9, atol=1e-15)
+    # tip: C at the face cone, zero one relief height below it
+    h = top - np.array([0.0, 0.5, 1.0]) * spec.tip_relief_height
+    relief = pinion_relief(spec, section, _points(section, big_r[:3], h))
+    np.testing.assert_allclose(
+        relief, spec.tip_relief * np.array([1.0, 0.25, 0.0]), rtol=1e-9, atol=1e-15
+    )
+
+
+def test_end_relief_runs_out_from_toe_and_heel_and_the_parabola_starts_with_zero_slope(geometry):
+    section = geometry.pinion_section
+    spec = dataclasses.replace(RELIEF, root_relief=0.0, tip_relief=0.0)
+    inner, outer = section.inner_cone_distance, section.outer_cone_distance
+    length = spec.end_relief_length
+    big_r = np.array([inner, inner + 0.5 * length, section.mean_cone_distance, outer])
+    relief = pinion_relief(spec, section, _points(section, big_r, np.zeros(4)))
+    np.testing.assert_allclose(
+        relief, spec.end_relief * np.array([1.0, 0.25, 0.0, 1.0]), rtol=1e-9, atol=1e-15
+    )
+    # zero slope where the relief starts: a step of 1 % of its length removes 1e-4 of C
+    step = inner + np.array([1.0, 0.99]) * length
+    relief = pinion_relief(spec, section, _points(section, step, np.zeros(2)))
+    assert relief[0] == pytest.approx(0.0, abs=1e-18)
+    assert relief[1] == pytest.approx(1e-4 * spec.end_relief, rel=1e-6)
+
+
+def test_no_relief_spec_removes_nothing(geometry):
+    section = geometry.pinion_section
+    points = _points(section, [section.mean_cone_distance] * 2, [0.0, 1e-3])
+    np.testing.assert_array_equal(pinion_relief(None, section, points), np.zeros(2))
+
+
+def test_relief_adds_to_every_separation_of_its_cells(geometry):
+    model = flank_model(geometry, "drive", SETTINGS)
+    assert np.all(model.relief == 0.0)
+    relieved = dataclasses.replace(
+        model, relief=pinion_relief(RELIEF, geometry.pinion_section, model.cells.centers)
+    )
+    assert relieved.relief.max() > 0.5 * RELIEF.root_relief  # the cells reach the relief
+    plain, moved = (solve_angle(m, 0.0, [500.0])[0] for m in (model, relieved))
+
+    def separations(sol):
+        keys = zip(sol.pair_label.tolist(), sol.cell.tolist(), strict=True)
+        return dict(zip(keys, sol.candidates.separation, strict=True))
+
+    a, b = separations(plain), separations(moved)
+    common = sorted(set(a) & set(b))
+    assert len(common) > 10
+    difference = np.array([b[key] - a[key] for key in common])
+    relief = relieved.relief[[cell for _, cell in common]]
+    assert relief.max() > 0.0  # some candidates lie in the relieved band
+    np.testing.assert_allclose(difference, relief, rtol=1e-9, atol=1e-15)
+
+
+def test_root_and_tip_relief_keep_the_loaded_contact_off_the_tooth_edges(geometry, tmp_path):
+    torques = [100.0, 200.0]
+    spec = dataclasses.replace(geometry.gearset, relief=RELIEF)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EdgeContactWarning)
+        plain = build_mesh_table(
+            geometry.gearset, torques, flanks=["drive"], settings=SETTINGS, geometry=geometry
+        )
+        relieved = build_mesh_table(
+            spec,
+            torques,
+            flanks=["drive"],
+            settings=SETTINGS,
+            geometry=dataclasses.replace(geometry, gearset=spec),
+        )
+    edge_plain = plain.flanks["drive"].edge_load_share
+    edge_relieved = relieved.flanks["drive"].edge_load_share
+    # the unrelieved flank loads the gear-tip edge at every angle (> 5 % of the load)
+    assert np.all(edge_plain > 0.05)
+    assert np.all(edge_relieved < 0.01)
+    # the edge singularity is gone: lower largest cell pressure at both torques
+    assert np.all(
+        relieved.flanks["drive"].max_pressure.max(axis=1)
+        < plain.flanks["drive"].max_pressure.max(axis=1)
+    )
+    attrs = relieved.dataset.attrs
+    assert json.loads(attrs["relief_json"])["pinion_root_relief_um"] == pytest.approx(30.0)
+
+
+def test_relief_table_reads_from_toml_and_rejects_an_amount_without_extent(tmp_path):
+    with open(load_gearset(GEARSET).source_file) as f:
+        body = f.read().split("[relief]")[0]
+    good = tmp_path / "good.toml"
+    good.write_text(
+        body + "\n[relief]\npinion_root_relief_um = 25.0\npinion_root_relief_height_mm = 1.8\n"
+    )
+    spec = read_gearset(good).relief
+    assert spec.root_relief == pytest.approx(25e-6)
+    assert spec.root_relief_height == pytest.approx(1.8e-3)
+    bad = tmp_path / "bad.toml"
+    bad.write_text(body + "\n[relief]\npinion_tip_relief_um = 25.0\n")
+    with pytest.raises(SpecError, match=r"bad.toml: \[relief\] pinion_tip_relief_height_mm = 0"):
+        read_gearset(bad)
+    typo = tmp_path / "typo.toml"
+    typo.write_text(body + "\n[relief]\npinion_tip_relief_mm = 25.0\n")
+    with pytest.raises(SpecError, match="did you mean 'pinion_tip_relief_um'"):
+        read_gearset(typo)
