@@ -886,7 +886,8 @@ def _light_van_axle() -> AxleStiffnessModel:
     # Blank data of the 13x36 pair, seed 003 tables 3-4 (as in
     # contact/tables/mohammadpour2014_13x36_fourier.toml): r_mg = (95.598 - 29.999/2)
     # sin 59.653 deg, r_mp = (83.084 - 33.851/2) sin 29.056 deg, offset 24 mm, mean spiral
-    # angles 45.989 / 27.601 deg; alpha_n = 20 deg assumed on both flanks.
+    # angles 45.989 / 27.601 deg; nominal pressure angles 20 / 22.5 deg (drive / coast) as the
+    # preset contact/gearsets/mohammadpour2014_13x36.toml (the paper gives none).
     mean_point = MeanPoint(
         pinion_teeth=13,
         gear_teeth=36,
@@ -896,7 +897,7 @@ def _light_van_axle() -> AxleStiffnessModel:
         pinion_pitch_angle=29.056 * deg,
         pinion_spiral_angle=45.989 * deg,
         drive_pressure_angle=20.0 * deg,
-        coast_pressure_angle=20.0 * deg,
+        coast_pressure_angle=22.5 * deg,
     )
     # ASSUMED light-van bearings (not in seed 003): pinion head 32308-size (Y = 1.7,
     # 15 rollers, 19 mm effective length), tail 32306-size (Y = 1.9, 14 rollers, 15 mm),

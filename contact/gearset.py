@@ -404,27 +404,16 @@ class ReliefSpec:
 
     def __post_init__(self):
         _check(self)
-        for amount, extent, akey, ekey, unit in (
-            (
-                "root_relief",
-                "root_relief_height",
-                "pinion_root_relief_um",
-                "pinion_root_relief_height_mm",
-                MM,
-            ),
-            (
-                "tip_relief",
-                "tip_relief_height",
-                "pinion_tip_relief_um",
-                "pinion_tip_relief_height_mm",
-                MM,
-            ),
-            ("end_relief", "end_relief_length", "end_relief_um", "end_relief_length_mm", MM),
+        for amount, extent in (
+            ("root_relief", "root_relief_height"),
+            ("tip_relief", "tip_relief_height"),
+            ("end_relief", "end_relief_length"),
         ):
             if getattr(self, amount) > 0.0 and not getattr(self, extent) > 0.0:
+                keys = {f.name: f.metadata["key"] for f in dataclasses.fields(self)}
                 raise SpecError(
-                    f"{ekey} = {getattr(self, extent) / unit:g}: out of range; allowed: > 0 "
-                    f"when {akey} = {getattr(self, amount) / UM:g} > 0"
+                    f"{keys[extent]} = {getattr(self, extent) / MM:g}: out of range; allowed: "
+                    f"> 0 when {keys[amount]} = {getattr(self, amount) / UM:g} > 0"
                 )
 
 

@@ -16,8 +16,10 @@ The pipeline of one flank (drive or coast):
 3. **Separations.** At a pinion angle, pair ``j`` (which reaches its mean
    point ``j`` pitches later than the reference pair) is the reference pair at
    its roll; each cell's normal line meets the gear flank at the separation
-   ε (:func:`contact.tca.separation`), with the gear at the ideal ratio.
-   Cells whose mate falls off the gear's active flank are out of contact.
+   ε (:func:`contact.tca.separation`), with the gear at the ideal ratio,
+   plus the pinion relief of the gear set's ``[relief]`` at the cell
+   (:func:`pinion_relief`). Cells whose mate falls off the gear's active flank
+   are out of contact.
 4. **Loaded contact.** Candidates are the cells that a rigid pinion rotation
    up to the loaded rotation could close; the influence matrix is pinion
    bending + gear bending (FE, interpolated at the cells and at their mates) +

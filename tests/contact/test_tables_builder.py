@@ -209,31 +209,32 @@ def _shift_to_toe(built, flank):
     return moved.pattern_centre()[0, 0] - aligned.pattern_centre()[t, 0]
 
 
-#: Why seed 000's contact-pattern table is not reproduced (issue 4/7 investigation, 13x36
-#: preset, 500 N·m, table 1 scaled to 100 % = 1000 N·m, i.e. forward ΔP +235.8, ΔW -38.3,
-#: ΔY -289.0 µm; reverse ΔP -401.2, ΔW +497.5, ΔY +379.1 µm). Loaded pattern shift: drive
-#: +2.78 mm, coast -1.04 mm (negative = towards the toe; +2.55 / -0.67 mm before the preset
-#: took the paper's pinion profile shift 0.5). The offset term dominates: a change ΔE of the
-#: offset is, at the mean point, a turn of the pinion about its own axis (which leaves the
-#: pattern alone) plus a tilt of -ΔE/r_mp about the parallel line through the contact, and the
-#: small lengthwise curvature mismatch turns that tilt into a long lengthwise shift. Not a
-#: sign-convention slip: read with our signs, table 1 moves the pinion along the tooth force of
-#: the loaded flank (test_tca's
-#: test_seed000_table1_signs_are_those_of_the_mesh_force_on_the_pinion), and the TCA moves
-#: the pattern with the gear position as the shop rule says (test_tca's
+#: Why seed 000's contact-pattern table is not reproduced (issue 4/7 investigation, 13x36 preset
+#: without its [relief], these settings, 500 N·m, table 1 scaled to 100 % = 1000 N·m, i.e.
+#: forward ΔP +235.8, ΔW -38.3, ΔY -289.0 µm; reverse ΔP -401.2, ΔW +497.5, ΔY +379.1 µm).
+#: Loaded pattern shift: drive +2.79 mm, coast -0.89 mm (negative = towards the toe; +2.72 /
+#: -0.73 mm with the relief; +2.78 / -1.04 mm with the former 20 deg coast pressure angle, +2.55
+#: / -0.67 mm before the preset took the paper's pinion profile shift 0.5). The offset term
+#: dominates: a change ΔE of the offset is, at the mean point, a turn of the pinion about its
+#: own axis (which leaves the pattern alone) plus a tilt of -ΔE/r_mp about the parallel line
+#: through the contact, and the small lengthwise curvature mismatch turns that tilt into a long
+#: lengthwise shift. Not a sign-convention slip: read with our signs, table 1 moves the pinion
+#: along the tooth force of the loaded flank (test_tca's
+#: test_seed000_table1_signs_are_those_of_the_mesh_force_on_the_pinion), and the TCA moves the
+#: pattern with the gear position as the shop rule says (test_tca's
 #: test_gear_moved_out_of_mesh_moves_drive_contact_to_heel_and_coast_contact_to_toe). Of the
 #: eight sign readings of (ΔP, ΔW, ΔY) only the fully negated table gives seed 000's toe/heel;
 #: it would move the pinion against the tooth force (F·δ < 0), which no compliant support does.
-#: ΔΣ in mrad instead of the printed µrad does not change the directions (drive +4.2, coast
-#: -7.8 mm with 0.75 mrad), nor does the 8x41 preset (drive +2.3, coast +3.3 mm), nor the
+#: ΔΣ in mrad instead of the printed µrad does not change the directions (drive +4.2, coast -7.8
+#: mm with 0.75 mrad), nor does the 8x41 preset (drive +2.3, coast +3.3 mm), nor the
 #: misalignments of our own deflection model iterated with the LTCA (contact.coupled_deflection:
 #: drive +1.6, coast +3.2 mm at 500 N·m). Our result (drive to the heel under load) is the one
 #: HyGEARS anticipates when it places the unloaded drive pattern towards the toe.
 _SEED000_PATTERN = (
     "seed 000's contact-pattern table (forward: drive to the toe; reverse: coast to the heel) is "
     "not reproducible on the 13x36 preset with table 1's misalignments read with the physical "
-    "signs: the offset term dominates and moves the drive pattern +2.78 mm to the heel, the "
-    "coast pattern -1.04 mm to the toe; only the negated table (pinion moving against the "
+    "signs: the offset term dominates and moves the drive pattern +2.79 mm to the heel, the "
+    "coast pattern -0.89 mm to the toe; only the negated table (pinion moving against the "
     "tooth force) gives the seed's directions"
 )
 
