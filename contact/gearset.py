@@ -241,6 +241,14 @@ class SynthesisSpec:
         Amplitude of the parabolic TE over one mesh cycle ``2 pi / N1`` (gear rad).
     elastic_approach : float [m]
         Approach ``delta`` defining the ellipse (6.35 um by convention).
+    pinion_root : {"local_synthesis", "root_cone"}
+        Where the pinion's root is cut: ``"local_synthesis"`` (default) leaves
+        it where the six local-synthesis settings put the blade tip;
+        ``"root_cone"`` also puts the blade tip plane tangent to the blank's
+        root cone at the mean section (:func:`contact.machine.synthesize_pinion`
+        with the blank: slide of the cutter, blade angle and machine root angle
+        join the unknowns), which keeps the pinion fillet out of the gear
+        tip's path.
     """
 
     drive_path_angle: float | None = _f("drive_path_angle_deg", default=None, ge=0.0, lt=math.pi)
@@ -253,6 +261,9 @@ class SynthesisSpec:
     ellipse_major_axis: float = _f("ellipse_major_axis_mm", default=10.0 * MM, gt=0.0)
     te_amplitude: float = _f("te_amplitude_arcsec", default=8.0 * ARCSEC, gt=0.0)
     elastic_approach: float = _f("elastic_approach_um", default=6.35 * UM, gt=0.0)
+    pinion_root: str = _f(
+        "pinion_root", default="local_synthesis", kind=str, choices=("local_synthesis", "root_cone")
+    )
 
     def __post_init__(self):
         _check(self)

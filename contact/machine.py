@@ -642,8 +642,8 @@ def synthesize_pinion(
         The blank: with it the blade tip also cuts the blank's root cone at
         the mean section (root conditions, see Notes); ``None`` leaves the root
         where the local synthesis puts it. :func:`contact.surfaces.build_geometry`
-        does not pass it yet: it changes the blade angles by up to 5.8 deg, and
-        the packaged tables were computed without it.
+        passes it when the gear set's ``[synthesis] pinion_root = "root_cone"``;
+        it changes the blade angles by up to about 6 deg.
 
     Returns
     -------

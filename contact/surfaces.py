@@ -1464,6 +1464,7 @@ def build_geometry(gearset, *, check: bool = True) -> HypoidGeometry:
                 gearset.blank.pinion_teeth,
                 design.gear_pitch_angle,
                 gearset.synthesis.path_angle(flank),
+                design=design if gearset.synthesis.pinion_root == "root_cone" else None,
             )
         pairs[flank] = FlankPair(
             flank=flank,

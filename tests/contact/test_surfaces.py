@@ -216,7 +216,15 @@ def test_pinion_flanks_bound_a_tooth_with_positive_top_land(geo):
     assert 0.2 * mmn < lands["gear_min_top_land"] < 2 * mmn
 
 
-def test_small_blade_angle_undercuts_the_pinion(geo):
+def test_small_blade_angle_undercuts_the_pinion():
+    # the pinion of the local synthesis alone (blade 17.7 deg): 2.9 deg undercuts 70 % of it
+    spec = load_gearset("iso23509_f3_13x42")
+    spec = dataclasses.replace(
+        spec, synthesis=dataclasses.replace(spec.synthesis, pinion_root="local_synthesis")
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FilletInterferenceWarning)
+        geo = build_geometry(spec)
     fp = geo.drive
     s = dataclasses.replace(fp.pinion_settings, blade_angle=0.05)
     bad = dataclasses.replace(
