@@ -226,10 +226,12 @@ def _shift_to_toe(built, flank):
 #: eight sign readings of (ΔP, ΔW, ΔY) only the fully negated table gives seed 000's toe/heel;
 #: it would move the pinion against the tooth force (F·δ < 0), which no compliant support does.
 #: ΔΣ in mrad instead of the printed µrad does not change the directions (drive +4.2, coast -7.8
-#: mm with 0.75 mrad), nor does the 8x41 preset (drive +2.3, coast +3.3 mm), nor the
-#: misalignments of our own deflection model iterated with the LTCA (contact.coupled_deflection:
-#: drive +1.6, coast +3.2 mm at 500 N·m). Our result (drive to the heel under load) is the one
-#: HyGEARS anticipates when it places the unloaded drive pattern towards the toe.
+#: mm with 0.75 mrad and the former 20 deg coast pressure angle), nor does the 8x41 preset
+#: (drive +2.3, coast +3.3 mm with its former profile shift 0.3 and locally synthesized root),
+#: nor the misalignments of our own deflection model iterated with the LTCA
+#: (contact.coupled_deflection: drive +1.6, coast +3.2 mm at 500 N·m). Our result (drive to the
+#: heel under load) is the one HyGEARS anticipates when it places the unloaded drive pattern
+#: towards the toe.
 _SEED000_PATTERN = (
     "seed 000's contact-pattern table (forward: drive to the toe; reverse: coast to the heel) is "
     "not reproducible on the 13x36 preset with table 1's misalignments read with the physical "
