@@ -6,6 +6,7 @@ import warnings
 
 import numpy as np
 import pytest
+from coarse_tables import coarse_settings
 
 from contact.coupled_deflection import (
     CoupledDeflectionError,
@@ -15,20 +16,14 @@ from contact.coupled_deflection import (
     mesh_load,
 )
 from contact.deflection import default_axle, mesh_force
-from contact.fe_tooth import ToothMeshSettings
 from contact.gearsets import load_gearset
 from contact.misalignment import read_misalignment_table
 from contact.surfaces import build_geometry
-from contact.tables_builder import EdgeContactWarning, TableSettings, compute_flank, flank_model
+from contact.tables_builder import EdgeContactWarning, compute_flank, flank_model
 
 GEARSET = "mohammadpour2014_13x36"
 TORQUE = 500.0  # pinion [N·m], the nominal torque of the 13x36 tables
-SETTINGS = TableSettings(
-    angles=8,
-    fe_mesh=ToothMeshSettings(n_profile=6, n_thickness=2, n_length=8),
-    profile_stations=5,
-    length_stations=7,
-)
+SETTINGS = coarse_settings()
 
 
 @pytest.fixture(scope="module")

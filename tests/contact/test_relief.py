@@ -7,15 +7,14 @@ import warnings
 
 import numpy as np
 import pytest
+from coarse_tables import coarse_settings
 
 from contact.errors import SpecError
-from contact.fe_tooth import ToothMeshSettings
 from contact.gearset import ReliefSpec, read_gearset
 from contact.gearsets import load_gearset
 from contact.surfaces import build_geometry
 from contact.tables_builder import (
     EdgeContactWarning,
-    TableSettings,
     build_mesh_table,
     flank_model,
     pinion_relief,
@@ -23,12 +22,7 @@ from contact.tables_builder import (
 )
 
 GEARSET = "mohammadpour2014_13x36"
-SETTINGS = TableSettings(
-    angles=4,
-    fe_mesh=ToothMeshSettings(n_profile=6, n_thickness=2, n_length=8),
-    profile_stations=5,
-    length_stations=7,
-)
+SETTINGS = coarse_settings(4)
 RELIEF = ReliefSpec(
     root_relief=30e-6,
     root_relief_height=2e-3,

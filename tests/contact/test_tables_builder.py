@@ -12,9 +12,9 @@ import warnings
 
 import numpy as np
 import pytest
+from coarse_tables import coarse_settings
 
 from contact.errors import SpecError
-from contact.fe_tooth import ToothMeshSettings
 from contact.gearsets import load_gearset
 from contact.meshtable import MeshTable
 from contact.misalignment import Misalignment, seed000_table1
@@ -22,7 +22,6 @@ from contact.surfaces import build_geometry
 from contact.tables_builder import (
     EdgeContactWarning,
     GeometryError,
-    TableSettings,
     build_mesh_table,
     compute_flank,
     solve_angle,
@@ -34,12 +33,7 @@ GEARSET = "mohammadpour2014_13x36"
 #: (0-1000 N·m), line load ~ 900 N/mm, well above ISO 10300's 100 N/mm
 NOMINAL = 500.0
 TORQUES = [0.0, 50.0, 200.0, NOMINAL]
-SETTINGS = TableSettings(
-    angles=8,
-    fe_mesh=ToothMeshSettings(n_profile=6, n_thickness=2, n_length=8),
-    profile_stations=5,
-    length_stations=7,
-)
+SETTINGS = coarse_settings()
 
 
 @pytest.fixture(scope="module")
