@@ -6,9 +6,9 @@ computes the MeshTable with :func:`contact.tables_builder.build_mesh_table`
 ``contact/tables/<gearset>.nc`` (the gear set's default table) only when these checks pass:
 
 1. the conjugate pinion meshes with zero unloaded TE (< 1e-3 arcsec), both flanks;
-2. the table's unloaded TE follows the continuous TCA within 8 % of its
-   peak-to-peak (the contact cells' discretisation), compared without the gear
-   set's ``[relief]`` (the TCA meshes the generated surfaces);
+2. the table's unloaded TE follows the continuous TCA of the same pinion flank
+   (with the gear set's ``[relief]``, :class:`contact.tables_builder.RelievedPinion`)
+   within 8 % of its peak-to-peak (the contact cells' discretisation);
 3. the mean mesh stiffness per effective face width at the nominal torque lies
    in 10–30 N/(mm·µm) (ISO 10300: about 20);
 4. mean stiffness, loaded contact ratio and loaded pattern area rise with the
@@ -31,7 +31,6 @@ Run from the repository root::
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 import time
 import warnings
@@ -47,6 +46,7 @@ from contact.misalignment import seed000_table1  # noqa: E402
 from contact.surfaces import build_geometry, conjugate_pinion  # noqa: E402
 from contact.tables_builder import (  # noqa: E402
     EdgeContactWarning,
+    RelievedPinion,
     TableSettings,
     build_mesh_table,
     compute_flank,
@@ -110,17 +110,13 @@ def check(name: str) -> tuple[dict, object]:
         ).path
         te = np.abs(conj.transmission_error[conj.on_flank]).max() / ARCSEC
         checks[f"{flank}: conjugate pair max |TE| = {te:.2e} arcsec < 1e-3"] = te < 1e-3
-        tca = unloaded_tca(geometry, flank)
+        # the TCA of the pinion flank the table's cells describe: with the gear set's [relief]
+        pinion = fp.pinion_surface
+        if geometry.gearset.relief is not None:
+            pinion = RelievedPinion(pinion, geometry.gearset.relief, geometry.pinion_section)
+        tca = unloaded_tca(geometry, flank, pinion_surface=pinion)
         reference = tca.transmission_error(ds.angle.values)["te"]
-        # the TCA meshes the generated surfaces: compare the cells' unloaded TE of the
-        # same flank without the gear set's [relief], which the TCA does not carry
-        model = result.models[flank]
-        bare = dataclasses.replace(model, relief=np.zeros_like(model.relief))
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", EdgeContactWarning)
-            plain = compute_flank(bare, [1.0])  # its unloaded TE does not depend on the torque
-        unrelieved = -plain.unloaded_te_loa / plain.lambda_g  # as the table's unloaded_te
-        error = np.abs(unrelieved - reference).max()
+        error = np.abs(ds.unloaded_te.sel(flank=flank).values - reference).max()
         share = error / np.ptp(reference)
         checks[f"{flank}: unloaded TE vs TCA {100 * share:.1f} % of p-p < 8 %"] = share < 0.08
         rows = {row["torque_Nm"]: row for row in result.summary["flanks"][flank]}

@@ -81,7 +81,7 @@ from contact.ltca import (
 )
 from contact.meshtable import FLANK_CONVENTION, FLANK_SIGN, FLANKS, VARIABLES, MeshTable
 from contact.misalignment import Misalignment, MisalignmentTable
-from contact.surfaces import HypoidGeometry
+from contact.surfaces import Enveloped, HypoidGeometry, Patch
 from contact.tca import (
     MemberFlank,
     NoContactError,
@@ -107,6 +107,7 @@ __all__ = [
     "flank_model",
     "hypoid_tooth",
     "pinion_relief",
+    "RelievedPinion",
     "solve_angle",
 ]
 
@@ -375,23 +376,125 @@ def pinion_relief(spec, section, points) -> np.ndarray:
     to the separation of the pinion's cell from its mate to first order in
     ``δ`` (micrometres against millimetre curvature radii).
     """
+    return _relief_and_slopes(spec, section, points)[0]
+
+
+def _relief_and_slopes(spec, section, points):
+    """``(δ, ∂δ/∂R, ∂δ/∂h)`` of :func:`pinion_relief` at body-frame points [m, -, -]."""
     points = np.asarray(points, dtype=float)
     if spec is None:
-        return np.zeros(points.shape[:-1])
+        zeros = np.zeros(points.shape[:-1])
+        return zeros, zeros, zeros
     big_r, h = cone_coordinates(section, points)
+    delta, d_r, d_h = np.zeros(big_r.shape), np.zeros(big_r.shape), np.zeros(big_r.shape)
 
-    def ramp(amount, distance, extent):
+    def ramp(amount, distance, extent, distance_r, distance_h):
+        # C <1 − s/L>² and its derivatives through s(R, h) = distance
         if amount == 0.0:
-            return 0.0
-        return amount * np.maximum(1.0 - distance / extent, 0.0) ** 2
+            return
+        left = np.maximum(1.0 - distance / extent, 0.0)
+        slope = -2.0 * amount * left / extent
+        delta[...] += amount * left**2
+        d_r[...] += slope * distance_r
+        d_h[...] += slope * distance_h
 
+    tan_f, tan_a = math.tan(section.dedendum_angle), math.tan(section.addendum_angle)
     working = -section.dedendum(big_r) + section.clearance
-    return (
-        ramp(spec.root_relief, h - working, spec.root_relief_height)
-        + ramp(spec.tip_relief, section.addendum(big_r) - h, spec.tip_relief_height)
-        + ramp(spec.end_relief, big_r - section.inner_cone_distance, spec.end_relief_length)
-        + ramp(spec.end_relief, section.outer_cone_distance - big_r, spec.end_relief_length)
-    ) + np.zeros(big_r.shape)
+    ramp(spec.root_relief, h - working, spec.root_relief_height, tan_f, 1.0)
+    ramp(spec.tip_relief, section.addendum(big_r) - h, spec.tip_relief_height, tan_a, -1.0)
+    ramp(spec.end_relief, big_r - section.inner_cone_distance, spec.end_relief_length, 1.0, 0.0)
+    ramp(spec.end_relief, section.outer_cone_distance - big_r, spec.end_relief_length, -1.0, 0.0)
+    return delta, d_r, d_h
+
+
+def _relief_gradient(spec, section, points):
+    """``(δ, ∇δ)`` at body-frame points: δ [m] and its gradient (..., 3) [-]."""
+    points = np.asarray(points, dtype=float)
+    delta, d_r, d_h = _relief_and_slopes(spec, section, points)
+    rho = np.hypot(points[..., 0], points[..., 1])
+    radial = np.zeros(points.shape)
+    radial[..., 0], radial[..., 1] = points[..., 0] / rho, points[..., 1] / rho
+    axial = np.zeros(points.shape)
+    axial[..., 2] = 1.0
+    d = section.pitch_angle
+    grad_r = math.sin(d) * radial + math.cos(d) * axial  # ∇R
+    grad_h = math.cos(d) * radial - math.sin(d) * axial  # ∇h
+    return delta, d_r[..., None] * grad_r + d_h[..., None] * grad_h
+
+
+@dataclass(frozen=True)
+class RelievedPinion:
+    """A pinion flank with the gear set's relief removed: ``r' = r − δ(r)·n``.
+
+    Wraps a pinion surface (e.g. the machine-generated one) so that the
+    unloaded TCA (:func:`contact.tca.unloaded_tca` with ``pinion_surface=``)
+    meshes the relieved flank that the loaded contact's separations describe.
+    ``n`` is the base surface's outward unit normal and ``δ`` is
+    :func:`pinion_relief` at the base point.
+
+    Attributes
+    ----------
+    surface : GeneratedSurface
+        Base pinion flank, body frame.
+    spec : contact.gearset.ReliefSpec
+    section : contact.surfaces.AxialSection
+        The pinion's axial section.
+
+    Notes
+    -----
+    ``r_u' = r_u − (∇δ·r_u)·n − δ·n_u`` (and alike in ``v``) with the exact
+    gradient of ``δ`` through the cone coordinates; ``n_u``, ``n_v`` are
+    central differences of the exact normal of the relieved surface (steps
+    :attr:`PARAMETER_STEPS` of the parameters), as for
+    :class:`contact.easeoff.ModifiedPinion`.
+    """
+
+    surface: object
+    spec: object
+    section: object
+
+    #: parameter steps (u [m], v [rad]) of the normal's central differences
+    PARAMETER_STEPS = (1e-10, 1e-7)
+
+    @property
+    def blade_start(self) -> float:
+        """The base surface's first straight-blade parameter [m]."""
+        return getattr(self.surface, "blade_start", -math.inf)
+
+    def _exact(self, env: Enveloped):
+        p = env.patch
+        delta, gradient = _relief_gradient(self.spec, self.section, p.r)
+        d_u, d_v = np.sum(gradient * p.r_u, -1), np.sum(gradient * p.r_v, -1)
+        r = p.r - delta[..., None] * p.n
+        r_u = p.r_u - d_u[..., None] * p.n - delta[..., None] * p.n_u
+        r_v = p.r_v - d_v[..., None] * p.n - delta[..., None] * p.n_v
+        normal = np.cross(r_u, r_v)
+        normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
+        normal *= np.sign(np.sum(normal * p.n, -1))[..., None]
+        return r, normal, r_u, r_v
+
+    def relief(self, u, v, psi0=0.0) -> np.ndarray:
+        """``δ`` [m] at the base parameters ``(u, v)``."""
+        return pinion_relief(self.spec, self.section, self.surface.evaluate(u, v, psi0).patch.r)
+
+    def evaluate(self, u, v, psi0=0.0) -> Enveloped:
+        """The relieved flank at the base parameters (``psi`` the base's generating roll)."""
+        env = self.surface.evaluate(u, v, psi0)
+        r, n, r_u, r_v = self._exact(env)
+        hu, hv = self.PARAMETER_STEPS
+        normals = [
+            self._exact(self.surface.evaluate(np.asarray(u) + du, np.asarray(v) + dv, env.psi))[1]
+            for du, dv in ((hu, 0.0), (-hu, 0.0), (0.0, hv), (0.0, -hv))
+        ]
+        n_u = (normals[0] - normals[1]) / (2.0 * hu)
+        n_v = (normals[2] - normals[3]) / (2.0 * hv)
+        return Enveloped(
+            patch=Patch(r=r, n=n, r_u=r_u, r_v=r_v, n_u=n_u, n_v=n_v), psi=env.psi, f_psi=env.f_psi
+        )
+
+    def patch(self, u, v, psi=0.0) -> Patch:
+        """The relieved flank as a :class:`contact.surfaces.Patch`."""
+        return self.evaluate(u, v, psi).patch
 
 
 def mean_point_rotation_radius(geometry: HypoidGeometry) -> float:

@@ -15,11 +15,14 @@ from contact.gearsets import load_gearset
 from contact.surfaces import build_geometry
 from contact.tables_builder import (
     EdgeContactWarning,
+    RelievedPinion,
     build_mesh_table,
+    compute_flank,
     flank_model,
     pinion_relief,
     solve_angle,
 )
+from contact.tca import unloaded_tca
 
 GEARSET = "mohammadpour2014_13x36"
 SETTINGS = coarse_settings(4)
@@ -157,3 +160,57 @@ def test_relief_table_reads_from_toml_and_rejects_an_amount_without_extent(tmp_p
     typo.write_text(body + "\n[relief]\npinion_tip_relief_mm = 25.0\n")
     with pytest.raises(SpecError, match="did you mean 'pinion_tip_relief_um'"):
         read_gearset(typo)
+
+
+@pytest.fixture(scope="module")
+def relieved(geometry):
+    fp = geometry.drive
+    surface = RelievedPinion(fp.pinion_surface, RELIEF, geometry.pinion_section)
+    u, v = fp.pinion_mean_parameters[:2]
+    # a point in the root-relief band of the mean section: the mate of the gear tip region
+    return surface, fp.pinion_surface, u - 2.5e-3, v
+
+
+def test_relieved_pinion_moves_the_flank_by_the_relief_along_its_normal(relieved):
+    surface, base, u, v = relieved
+    env, plain = surface.evaluate(u, v), base.evaluate(u, v)
+    delta = surface.relief(u, v)
+    assert delta > 1e-6  # the point lies in the relieved band
+    np.testing.assert_allclose(env.patch.r, plain.patch.r - delta * plain.patch.n, atol=1e-15)
+
+
+def test_relieved_pinion_derivatives_and_normal_are_those_of_its_points(relieved):
+    surface, _, u, v = relieved
+    patch = surface.evaluate(u, v).patch
+    h = (1e-7, 1e-5)  # u [m], v [rad]
+    r_u = (surface.evaluate(u + h[0], v).patch.r - surface.evaluate(u - h[0], v).patch.r) / (
+        2.0 * h[0]
+    )
+    r_v = (surface.evaluate(u, v + h[1]).patch.r - surface.evaluate(u, v - h[1]).patch.r) / (
+        2.0 * h[1]
+    )
+    np.testing.assert_allclose(patch.r_u, r_u, rtol=0, atol=1e-7 * np.linalg.norm(r_u))
+    np.testing.assert_allclose(patch.r_v, r_v, rtol=0, atol=1e-7 * np.linalg.norm(r_v))
+    assert np.linalg.norm(patch.n) == pytest.approx(1.0, abs=1e-12)
+    assert abs(patch.n @ patch.r_u) < 1e-9 * np.linalg.norm(patch.r_u)
+    assert abs(patch.n @ patch.r_v) < 1e-9 * np.linalg.norm(patch.r_v)
+
+
+def test_unloaded_tca_of_the_relieved_pinion_is_the_zero_torque_limit_of_the_table(geometry):
+    # the loaded contact adds the relief to its separations; the continuous TCA meshes the
+    # relieved flank: both give the same unloaded TE (the table's cell discretisation aside),
+    # far from the TCA of the unrelieved flank
+    spec = dataclasses.replace(geometry.gearset, relief=RELIEF)
+    relieved_geometry = dataclasses.replace(geometry, gearset=spec)
+    model = flank_model(relieved_geometry, "drive", coarse_settings(16))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EdgeContactWarning)
+        result = compute_flank(model, [1.0])
+    table_te = -result.unloaded_te_loa / result.lambda_g
+    pinion = RelievedPinion(geometry.drive.pinion_surface, RELIEF, geometry.pinion_section)
+    tca = unloaded_tca(relieved_geometry, "drive", pinion_surface=pinion)
+    expected = tca.transmission_error(result.angle)["te"]
+    bare = unloaded_tca(geometry, "drive").transmission_error(result.angle)["te"]
+    assert np.ptp(expected) > 1.5 * np.ptp(bare)  # the relief deepens the hand-over dip
+    assert np.max(np.abs(table_te - expected)) < 0.08 * np.ptp(expected)
+    assert np.max(np.abs(table_te - bare)) > 0.3 * np.ptp(expected)
