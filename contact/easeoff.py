@@ -49,6 +49,7 @@ from contact.surfaces import (
     Patch,
     conjugate_pinion,
     continuation,
+    normal_differences,
     normal_line_intersection,
 )
 
@@ -236,13 +237,9 @@ class ModifiedPinion:
         """Modified flank at conjugate parameters ``(u, v)`` (``psi`` = conjugate roll)."""
         env, psi_u, psi_v = self._env_with_rates(u, v, psi0)
         r, n, r_u, r_v, _ = self._patch_exact(env, psi_u, psi_v)
-        hu, hv = 1e-7 * 1e-3, 1e-7
-        normals = []
-        for du, dv in ((hu, 0.0), (-hu, 0.0), (0.0, hv), (0.0, -hv)):
-            e2, pu, pv = self._env_with_rates(np.asarray(u) + du, np.asarray(v) + dv, env.psi)
-            normals.append(self._patch_exact(e2, pu, pv)[1])
-        n_u = (normals[0] - normals[1]) / (2.0 * hu)
-        n_v = (normals[2] - normals[3]) / (2.0 * hv)
+        n_u, n_v = normal_differences(
+            lambda uu, vv: self._patch_exact(*self._env_with_rates(uu, vv, env.psi))[1], u, v
+        )
         return Enveloped(
             patch=Patch(r=r, n=n, r_u=r_u, r_v=r_v, n_u=n_u, n_v=n_v), psi=env.psi, f_psi=env.f_psi
         )

@@ -91,6 +91,7 @@ __all__ = [
     "check_teeth",
     "contact_second_order",
     "gear_path_angle",
+    "normal_differences",
     "shape_operator",
 ]
 
@@ -958,6 +959,35 @@ def normal_line_intersection(
         t, u, v, psi = (np.where(done, a, np.nan) for a in (t, u, v, psi))
     patch = surface._assemble(surface.tool(u, v), psi).patch if generated else surface.patch(u, v)
     return t, u, v, psi, patch
+
+
+#: parameter steps (u [m], v [rad]) of :func:`normal_differences`
+NORMAL_DIFFERENCE_STEPS = (1e-10, 1e-7)
+
+
+def normal_differences(normal_at, u, v, steps=NORMAL_DIFFERENCE_STEPS):
+    """``n_u``, ``n_v`` of a surface by central differences of its exact unit normal.
+
+    Parameters
+    ----------
+    normal_at : callable
+        ``normal_at(u, v) -> ndarray (..., 3)``, the exact unit normal at the
+        surface parameters.
+    u, v : array_like
+        Parameters (u [m] along the blade, v [rad]).
+    steps : (float, float)
+        Parameter steps ``(h_u, h_v)``.
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        ``(n(u + h_u) − n(u − h_u)) / 2h_u`` and the same in ``v``.
+    """
+    hu, hv = steps
+    u, v = np.asarray(u, dtype=float), np.asarray(v, dtype=float)
+    n_u = (normal_at(u + hu, v) - normal_at(u - hu, v)) / (2.0 * hu)
+    n_v = (normal_at(u, v + hv) - normal_at(u, v - hv)) / (2.0 * hv)
+    return n_u, n_v
 
 
 def shape_operator(patch: Patch) -> np.ndarray:

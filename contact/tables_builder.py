@@ -81,7 +81,7 @@ from contact.ltca import (
 )
 from contact.meshtable import FLANK_CONVENTION, FLANK_SIGN, FLANKS, VARIABLES, MeshTable
 from contact.misalignment import Misalignment, MisalignmentTable
-from contact.surfaces import Enveloped, HypoidGeometry, Patch
+from contact.surfaces import Enveloped, HypoidGeometry, Patch, normal_differences
 from contact.tca import (
     MemberFlank,
     NoContactError,
@@ -444,17 +444,14 @@ class RelievedPinion:
     -----
     ``r_u' = r_u − (∇δ·r_u)·n − δ·n_u`` (and alike in ``v``) with the exact
     gradient of ``δ`` through the cone coordinates; ``n_u``, ``n_v`` are
-    central differences of the exact normal of the relieved surface (steps
-    :attr:`PARAMETER_STEPS` of the parameters), as for
+    central differences of the exact normal of the relieved surface
+    (:func:`contact.surfaces.normal_differences`), as for
     :class:`contact.easeoff.ModifiedPinion`.
     """
 
     surface: object
     spec: object
     section: object
-
-    #: parameter steps (u [m], v [rad]) of the normal's central differences
-    PARAMETER_STEPS = (1e-10, 1e-7)
 
     @property
     def blade_start(self) -> float:
@@ -481,13 +478,9 @@ class RelievedPinion:
         """The relieved flank at the base parameters (``psi`` the base's generating roll)."""
         env = self.surface.evaluate(u, v, psi0)
         r, n, r_u, r_v = self._exact(env)
-        hu, hv = self.PARAMETER_STEPS
-        normals = [
-            self._exact(self.surface.evaluate(np.asarray(u) + du, np.asarray(v) + dv, env.psi))[1]
-            for du, dv in ((hu, 0.0), (-hu, 0.0), (0.0, hv), (0.0, -hv))
-        ]
-        n_u = (normals[0] - normals[1]) / (2.0 * hu)
-        n_v = (normals[2] - normals[3]) / (2.0 * hv)
+        n_u, n_v = normal_differences(
+            lambda uu, vv: self._exact(self.surface.evaluate(uu, vv, env.psi))[1], u, v
+        )
         return Enveloped(
             patch=Patch(r=r, n=n, r_u=r_u, r_v=r_v, n_u=n_u, n_v=n_v), psi=env.psi, f_psi=env.f_psi
         )
