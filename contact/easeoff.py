@@ -51,6 +51,7 @@ from contact.surfaces import (
     continuation,
     normal_differences,
     normal_line_intersection,
+    offset_along_normal,
 )
 
 __all__ = [
@@ -215,13 +216,7 @@ class ModifiedPinion:
         ev, nv_ = d_of(p.r_v, p.n_v)
         delta_u = d_psi * psi_u + d_eta * eu + d_rn * nu_
         delta_v = d_psi * psi_v + d_eta * ev + d_rn * nv_
-        r = p.r - delta[..., None] * p.n
-        r_u = p.r_u - delta_u[..., None] * p.n - delta[..., None] * p.n_u
-        r_v = p.r_v - delta_v[..., None] * p.n - delta[..., None] * p.n_v
-        normal = np.cross(r_u, r_v)
-        normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
-        normal *= np.sign(np.sum(normal * p.n, -1))[..., None]
-        return r, normal, r_u, r_v, delta
+        return (*offset_along_normal(p, delta, delta_u, delta_v), delta)
 
     def _env_with_rates(self, u, v, psi0):
         env = self.conjugate.evaluate(u, v, psi0)

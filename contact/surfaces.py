@@ -92,6 +92,7 @@ __all__ = [
     "contact_second_order",
     "gear_path_angle",
     "normal_differences",
+    "offset_along_normal",
     "shape_operator",
 ]
 
@@ -959,6 +960,31 @@ def normal_line_intersection(
         t, u, v, psi = (np.where(done, a, np.nan) for a in (t, u, v, psi))
     patch = surface._assemble(surface.tool(u, v), psi).patch if generated else surface.patch(u, v)
     return t, u, v, psi, patch
+
+
+def offset_along_normal(patch: Patch, delta, delta_u, delta_v):
+    """A surface moved by ``δ`` against its outward normal: ``r' = r − δ·n``.
+
+    Parameters
+    ----------
+    patch : Patch
+        The base surface.
+    delta, delta_u, delta_v : ndarray (...) [m]
+        The depth ``δ`` and its derivatives along the base parameters.
+
+    Returns
+    -------
+    (r, n, r_u, r_v)
+        Points, unit normal (oriented as the base's) and exact first
+        derivatives ``r_u' = r_u − δ_u·n − δ·n_u`` (alike in ``v``).
+    """
+    r = patch.r - delta[..., None] * patch.n
+    r_u = patch.r_u - delta_u[..., None] * patch.n - delta[..., None] * patch.n_u
+    r_v = patch.r_v - delta_v[..., None] * patch.n - delta[..., None] * patch.n_v
+    normal = np.cross(r_u, r_v)
+    normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
+    normal *= np.sign(np.sum(normal * patch.n, -1))[..., None]
+    return r, normal, r_u, r_v
 
 
 #: parameter steps (u [m], v [rad]) of :func:`normal_differences`

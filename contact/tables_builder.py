@@ -81,7 +81,13 @@ from contact.ltca import (
 )
 from contact.meshtable import FLANK_CONVENTION, FLANK_SIGN, FLANKS, VARIABLES, MeshTable
 from contact.misalignment import Misalignment, MisalignmentTable
-from contact.surfaces import Enveloped, HypoidGeometry, Patch, normal_differences
+from contact.surfaces import (
+    Enveloped,
+    HypoidGeometry,
+    Patch,
+    normal_differences,
+    offset_along_normal,
+)
 from contact.tca import (
     MemberFlank,
     NoContactError,
@@ -462,13 +468,7 @@ class RelievedPinion:
         p = env.patch
         delta, gradient = _relief_gradient(self.spec, self.section, p.r)
         d_u, d_v = np.sum(gradient * p.r_u, -1), np.sum(gradient * p.r_v, -1)
-        r = p.r - delta[..., None] * p.n
-        r_u = p.r_u - d_u[..., None] * p.n - delta[..., None] * p.n_u
-        r_v = p.r_v - d_v[..., None] * p.n - delta[..., None] * p.n_v
-        normal = np.cross(r_u, r_v)
-        normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
-        normal *= np.sign(np.sum(normal * p.n, -1))[..., None]
-        return r, normal, r_u, r_v
+        return offset_along_normal(p, delta, d_u, d_v)
 
     def relief(self, u, v, psi0=0.0) -> np.ndarray:
         """``δ`` [m] at the base parameters ``(u, v)``."""
