@@ -1134,7 +1134,7 @@ class DrivelineController:
     **Engine.** The combustion torque is ``throttle·T_full(ω_e)``; a PI
     governor (gain :data:`GOVERNOR_GAIN`) holds the engine, while the clutch
     is open, at the synchronous speed of the gear coming next (rev matching;
-    at least idle), at the launch or disc speed while slipping, and above
+    at least idle; while a shift opens the clutch the throttle is off), at the launch or disc speed while slipping, and above
     idle when closed. Over-speed or stalling ends the run with the time and
     the gear.
     """
@@ -1219,7 +1219,7 @@ class DrivelineController:
 
         s, p = self._scenario, self._params
         if self._is_cycle:
-            return requested_gear(
+            gear = requested_gear(
                 s.drive,
                 s.gearbox,
                 t,
@@ -1228,6 +1228,13 @@ class DrivelineController:
                 p.wheel_radius,
                 self._i_f,
             )
+            if s.drive.gear_choice == "schedule" and gear >= 2 and self.pedal > 0.0:
+                # behind the trace the schedule on the target speed would lug the engine:
+                # not above the gear the schedule gives on the vehicle's own speed
+                base = max(self.request, 1)
+                in_gear = p.gear_ratios[base - 1] * self._i_f * wheel_speed
+                gear = min(gear, scheduled_gear(s.gearbox, base, in_gear))
+            return gear
         # the manoeuvre only shifts up, on the engine speed in the requested gear
         in_gear = p.gear_ratios[self.request - 1] * self._i_f * wheel_speed
         return max(
@@ -1335,7 +1342,7 @@ class DrivelineController:
         """Engine speed the driver aims for with the clutch open [rad/s]: the
         synchronous speed of the gear coming next (rev matching), at least idle."""
         s, p = self._scenario, self._params
-        gear = self.pending if self.phase in ("open", "sync") else self.gear
+        gear = self.pending if self.phase == "sync" else self.gear
         if not gear and self._is_cycle and s.drive.gear_choice == "prescribed":
             ahead = s.drive.cycle.gear_at(t + np.arange(0.5, 3.01, 0.5))
             gear = int(next((g for g in ahead if g), 0))
@@ -1469,6 +1476,9 @@ class DrivelineController:
             throttle = min(max(demand - damping * twist / full, 0.0), 1.0)
             if w_e < idle:
                 throttle = max(throttle, self._governor(idle, w_e, 0.0, drag, full, dt))
+        elif self.phase == "open":
+            # throttle off while the clutch opens; rev matching waits until it is open
+            throttle = self._governor(idle, w_e, 0.0, drag, full, dt)
         else:
             throttle = self._governor(self._matching_speed(t, w_w), w_e, 0.0, drag, full, dt)
         brake = max(-demand, 0.0) * s.driver.max_brake_force * p.wheel_radius
@@ -1739,7 +1749,8 @@ class DrivelineSimulation:
         progress : bool
             Show a progress bar on simulated time.
         duration : float [s] or None
-            End time; default ``solver.duration`` or the whole drive.
+            End time; default ``solver.duration`` or the whole drive (a longer
+            one is cut to the drive, with a warning).
         checkpoint : drivetrain.checkpoint.Checkpoint or None
             Writes every chunk and the model state to disk; a checkpoint
             holding a previous run of the same scenario is resumed from its end.
@@ -1763,6 +1774,13 @@ class DrivelineSimulation:
         controller, model = self.build()
         if duration is None:
             duration = s.solver.duration or controller.duration()
+        if duration > controller.duration():
+            warnings.warn(
+                f"{s.name}: duration = {duration:g} s is longer than the drive "
+                f"({controller.duration():g} s); the run ends with the drive",
+                stacklevel=2,
+            )
+            duration = controller.duration()
         store = MemoryStore() if checkpoint is None else checkpoint
         if checkpoint is not None and checkpoint.state is not None:
             model.restore(checkpoint.state)

@@ -38,6 +38,7 @@ import numpy as np
 __all__ = [
     "ADHESION_COEFFICIENT",
     "DRIVEN_AXLE_LOAD_SHARE",
+    "DECELERATION_THRESHOLD",
     "DRIVEN_WHEEL_SHARE",
     "TYRE_SLIP_MIN_SPEED",
     "CycleFollowingWarning",
@@ -420,6 +421,12 @@ class QuasiStaticResult:
         }
 
 
+#: Deceleration of the trace from which the driver no longer shifts into 1st
+#: (:func:`requested_gear`; GTR 15 Annex 2, paragraph 4) [m/s²]. Milder slopes
+#: still ask for traction at low speed and are driven like cruising.
+DECELERATION_THRESHOLD = 0.1
+
+
 def requested_gear(drive, gearbox, time, gear, target_speed, wheel_radius, final_drive_ratio):
     """Gear the driver selects while following a cycle (dynamic and quasi-static paths).
 
@@ -444,7 +451,12 @@ def requested_gear(drive, gearbox, time, gear, target_speed, wheel_radius, final
         (:func:`scenarios.scheduled_gear`) applied to the engine speed the
         *trace* imposes in the current gear (from neutral: from 1st up). This
         is a speed-based schedule, not the WLTP gear-shift procedure of GTR 15
-        Annex 2; its shift speeds are the scenario's ``[gearbox]``.
+        Annex 2; its shift speeds are the scenario's ``[gearbox]``. It keeps
+        one rule of that procedure (Annex 2, paragraph 4): while the trace
+        decelerates (by more than :data:`DECELERATION_THRESHOLD` over the
+        next second), the driver shifts down to 2nd at the lowest, not to
+        1st, and declutches once the engine would turn below idle
+        (:func:`drive_engaged`).
     """
     from scenarios import engine_speed as kinematic_engine_speed
     from scenarios import scheduled_gear
@@ -456,7 +468,11 @@ def requested_gear(drive, gearbox, time, gear, target_speed, wheel_radius, final
     gear = max(gear, 1)
     ratio = gearbox.ratios[gear - 1]
     in_gear = float(kinematic_engine_speed(target_speed, wheel_radius, ratio, final_drive_ratio))
-    return scheduled_gear(gearbox, gear, in_gear)
+    scheduled = scheduled_gear(gearbox, gear, in_gear)
+    slope = float(drive.cycle.speed_at(time + 1.0)) - target_speed  # over 1 s [m/s]
+    if slope < -DECELERATION_THRESHOLD * 1.0 and gear >= 2:
+        return max(scheduled, 2)
+    return scheduled
 
 
 #: A prescribed neutral between two gears (UNECE R83 "GC") shorter than this is

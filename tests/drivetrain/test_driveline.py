@@ -259,6 +259,50 @@ def test_cycle_beyond_the_vehicle_warns_with_times_and_shortfall(nedc):
     )
 
 
+def test_downshift_in_a_deceleration_opens_the_clutch_with_the_throttle_off():
+    # 60 km/h down to 25 km/h on the WLTC's engine-speed schedule: one downshift 3 -> 2 while
+    # braking. Rev matching waits until the clutch is open, so no drive torque reaches the
+    # pinion (a blip through the half-open clutch pushed about +280 N·m into the coast mesh).
+    wltc = load_scenario("wltc3b")
+    t = np.array([0.0, 1.0, 16.0, 18.0, 26.0, 28.0])
+    v = np.array([0.0, 0.0, 60.0, 60.0, 25.0, 25.0]) / 3.6
+    scenario = dataclasses.replace(
+        _cycle_scenario(wltc, t, v, duration=24.0),
+        output=dataclasses.replace(wltc.output, store_rate=1000.0),
+    )
+    ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+    gear, clutch, time = ds.gear.values, ds.clutch.values, ds.t.values
+    shifts = np.flatnonzero(np.diff(gear) != 0) + 1
+    down = [k for k in shifts if 0 < gear[k] < gear[k - 1]]
+    assert [(gear[k - 1], gear[k]) for k in down] == [(3, 2)]
+    (k,) = down
+    opened = k - 1 - np.flatnonzero(clutch[:k][::-1] >= 1.0)[0]  # last sample fully closed
+    assert clutch[opened + 1] < 1.0 and clutch[k - 1] < 1.0
+    opening = slice(opened + 1, k)
+    assert np.all(ds.throttle.values[opening] == 0.0)
+    near = (time > time[opened] - 0.2) & (time < time[k] + 1.0)
+    assert ds.pinion_torque.values[near].max() < 20.0  # N·m, coasting: the mesh stays on coast
+
+
+def test_falling_behind_the_trace_does_not_lug_the_engine():
+    # 0 to 100 km/h in 5 s is beyond the van: the schedule on the target speed alone asked
+    # for 5th at 18 km/h (engine at half idle); the driver shifts on the vehicle's own speed
+    wltc = load_scenario("wltc3b")
+    t = np.array([0.0, 1.0, 6.0, 30.0])
+    v = np.array([0.0, 0.0, 100.0, 100.0]) / 3.6
+    scenario = dataclasses.replace(
+        _cycle_scenario(wltc, t, v, duration=30.0),
+        output=dataclasses.replace(wltc.output, store_rate=100.0),
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CycleFollowingWarning)
+        ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+    closed = (ds.clutch.values >= 1.0) & (ds.gear.values > 0)
+    assert closed.any()
+    assert ds.engine_speed.values[closed].min() >= wltc.engine.idle_speed
+    assert ds.vehicle_speed.values[-1] == pytest.approx(100.0 / 3.6, abs=3.0 / 3.6)
+
+
 def test_seed003_acceleration_map_shows_mesh_order_engine_order_and_sidebands():
     """Seed 003 Fig. 7: the DTE of the 2nd-gear acceleration carries the mesh frequency,
     the 2nd engine order and the sidebands fm +- fe, all 20 dB above the background."""

@@ -10,6 +10,7 @@ import pytest
 from contact.tables import load_default
 from contact.tribology import HypoidMeanPoint, hypoid_mean_point_kinematics
 from drivetrain.quasistatic import (
+    DECELERATION_THRESHOLD,
     DRIVEN_WHEEL_SHARE,
     CycleFollowingWarning,
     effective_friction_coefficient,
@@ -119,6 +120,26 @@ def test_nedc_gears_are_r83_with_gear_change_neutrals_driven_in_the_next_gear(ne
     ahead = nedc.drive.cycle.gear_at(qs.t[changed] + 3.0)
     assert np.all((qs.gear[changed] == ahead) | (ahead == 0))
     assert changed.sum() * qs.step < 40.0  # R83: 1-2 s per gear change
+
+
+def test_wltc_schedule_never_shifts_into_first_while_the_trace_decelerates(loss_map):
+    """GTR 15 Annex 2, paragraph 4: in a deceleration 2nd is the lowest gear used and the
+    clutch is disengaged once the engine would turn below idle; 1st is for pulling away
+    (and for the trace's mild slopes that still ask for traction)."""
+    scenario = load_scenario("wltc3b")
+    qs = quasi_static_cycle(scenario, TABLE, loss_map)
+    cycle = scenario.drive.cycle
+    slope = np.asarray(cycle.speed_at(qs.t + 1.0)) - qs.vehicle_speed  # over 1 s
+    decelerating = slope < -DECELERATION_THRESHOLD
+    into_first = (qs.gear[1:] == 1) & (qs.gear[:-1] >= 2)
+    assert not np.any(into_first & decelerating[1:])
+    # the schedule alone would have shifted into 1st at the end of the decelerations
+    stops = np.flatnonzero((qs.vehicle_speed[:-1] > 0.0) & (qs.vehicle_speed[1:] == 0.0))
+    assert stops.size > 5
+    in_second = (qs.gear == 2) & decelerating & (qs.vehicle_speed > 0.0)
+    below_idle = qs.engine_speed < scenario.engine.idle_speed
+    assert np.any(in_second & below_idle)
+    assert not np.any(in_second & below_idle & qs.engaged)
 
 
 def test_engine_over_speed_in_a_prescribed_gear_names_the_time_and_the_gear(nedc, loss_map):
