@@ -244,11 +244,12 @@ def virtual_contact_ratios(
     return float(eps_alpha), float(eps_beta), float(np.hypot(eps_alpha, eps_beta))
 
 
-def _asin(x, what, key):
+def _offset_asin(x, what, offset):
+    """``asin(x)`` of an offset angle; outside [-1, 1] the offset is too large for the gear."""
     if not -1.0 <= x <= 1.0:
         raise BlankDesignError(
-            f"{key}: no hypoid blank exists, sin({what}) = {x:.6g} is outside [-1, 1]; "
-            "reduce offset_mm or enlarge the gear"
+            f"offset_mm = {offset * 1e3:.6g}: no hypoid blank exists, sin({what}) = {x:.6g} is "
+            "outside [-1, 1]; allowed: a smaller offset_mm or a larger gear"
         )
     return math.asin(x)
 
@@ -265,7 +266,7 @@ def _pitch_cones(z1, z2, sigma, a, de2, b2, beta_d1, rc0):
             f"radius would be {rmpt2 * 1e3:.6g} mm; allowed: < gear_outer_pitch_diameter / "
             f"sin(pitch angle) = {de2 / math.sin(delta_int2) * 1e3:.6g} mm"
         )
-    eps_i = _asin(a * math.sin(delta_int2) / rmpt2, "pinion offset angle", "offset_mm")
+    eps_i = _offset_asin(a * math.sin(delta_int2) / rmpt2, "pinion offset angle", a)
     k1 = math.tan(beta_d1) * math.sin(eps_i) + math.cos(eps_i)
     rmn1 = rmpt2 * k1 / u
 
@@ -318,6 +319,13 @@ def _pitch_cones(z1, z2, sigma, a, de2, b2, beta_d1, rc0):
     crossings = np.nonzero(ok[:-1] & ok[1:] & (np.sign(vals[:-1]) != np.sign(vals[1:])))[0]
     if a == 0.0:
         raise BlankDesignError("offset_mm = 0: Method 1 needs a hypoid offset; allowed: > 0")
+    if not ok.any():
+        raise BlankDesignError(
+            f"offset_mm = {a * 1e3:.6g}: Method 1 finds no pitch cones: the offset is too large "
+            f"for the gear, whose mean pitch radius is {rmpt2 * 1e3:.4g} mm (outer pitch diameter "
+            f"{de2 * 1e3:.4g} mm): the wheel offset angles (sin eps2 = (a - rmn1 sin eta) / "
+            "rmpt2) leave [-1, 1] at every trial eta; allowed: a smaller offset_mm or a larger gear"
+        )
     if crossings.size == 0:
         raise BlankDesignError(
             f"cutter_radius_mm = {rc0 * 1e3:.6g}: the Method 1 pitch-cone iteration finds no "
@@ -340,6 +348,39 @@ def _face_width_factor_geometry(pc, de2, b2):
     return (re2 - pc["rm2"]) / b2
 
 
+def _pointed_tooth_message(blank: BlankSpec, top_lands: dict, alpha_n: float, share: float) -> str:
+    """Message of a tooth without top land at the mean point, with the limits of its inputs.
+
+    The normal top land of clause 7.8's straight-sided tooth is ``smn - 2 ham tan(alpha_n) =
+    mmn (pi/2 + 2 x_sm - 2 k_hap tan(alpha_n))`` with ``x_sm1,2 = +-x_smn - share``
+    (``share`` the backlash allowance): the profile shift ``x_hm1`` moves addendum and
+    thickness together and cancels, the addendum factor and the thickness modification
+    remain.
+    """
+    k_hap, x_smn, tan_n = blank.addendum_factor, blank.thickness_modification, math.tan(alpha_n)
+    k_hap_max = min((0.5 * math.pi + 2.0 * (x - share)) / (2.0 * tan_n) for x in (x_smn, -x_smn))
+    bounds = next(
+        f.metadata for f in dataclasses.fields(BlankSpec) if f.name == "thickness_modification"
+    )
+    x_lo = max(k_hap * tan_n - 0.25 * math.pi + share, bounds["gt"])  # pinion top land > 0
+    x_hi = min(0.25 * math.pi - k_hap * tan_n - share, bounds["lt"])  # gear top land > 0
+    pointed = [member for member, top in top_lands.items() if top <= 0.0]
+    lands = ", ".join(f"{member} {top * 1e3:.4g} mm" for member, top in top_lands.items())
+    other = (
+        f", or thickness_modification between {x_lo:.4g} and {x_hi:.4g} at this addendum_factor"
+        if x_lo < x_hi
+        else ""
+    )
+    teeth = "pinion and gear teeth are" if len(pointed) == 2 else f"{pointed[0]} tooth is"
+    return (
+        f"addendum_factor = {k_hap:.6g}, thickness_modification = {x_smn:.6g}: the {teeth} "
+        f"pointed at the mean point (normal top land {lands}; "
+        f"mean normal pressure angle {math.degrees(alpha_n):.4g} deg); allowed: addendum_factor "
+        f"< {k_hap_max:.4g} at this thickness_modification{other} (profile_shift moves addendum "
+        "and thickness together and leaves the top land unchanged)"
+    )
+
+
 def design_blank(blank: BlankSpec) -> BlankDesign:
     """Design the blank of a face-milled hypoid pair (ISO 23509:2016 Method 1).
 
@@ -357,7 +398,8 @@ def design_blank(blank: BlankSpec) -> BlankDesign:
     BlankDesignError
         When the inputs admit no blank (offset too large for the gear, no
         cutter radius solution, face width too large, pointed tooth at the
-        mean point); the message names the input at fault and its limit.
+        mean point) or the shaft angle is not 90 deg; the message names the
+        input at fault and its limit.
 
     Notes
     -----
@@ -371,7 +413,55 @@ def design_blank(blank: BlankSpec) -> BlankDesign:
     ``rc0`` and a few of its values contradict each other (e.g. ``m_et2 =
     4.047`` for 170/42); ``tests/contact/test_design.py`` lists them with the
     arithmetic.
+
+    Shaft angles other than 90 deg are not implemented: the formulae are
+    written with the standard's ``Sigma - 90 deg`` terms, but their arctangents
+    do not follow a pitch angle past 90 deg (a gear pitch angle above 90 deg
+    comes out negative), no worked example checks them, and the machine
+    settings and tooth surfaces (:mod:`contact.machine`) place the members at
+    90 deg.
     """
+    if abs(blank.shaft_angle - 0.5 * math.pi) > 1e-12:
+        raise BlankDesignError(
+            f"shaft_angle_deg = {math.degrees(blank.shaft_angle):.6g}: other shaft angles than "
+            "90 deg are not implemented; allowed: 90"
+        )
+    try:
+        return _design(blank)
+    except _FaceEndBeyondToothTrace as err:
+        widest = _widest_face(blank)
+        raise BlankDesignError(
+            f"gear_face_width_mm = {blank.gear_face_width * 1e3:.6g}: too wide for the tooth "
+            f"trace of the cutter: {err}; allowed: gear_face_width_mm <= "
+            f"{math.floor(widest * 1e4) / 10:.1f} with these cone distances and cutter radius"
+        ) from None
+
+
+class _FaceEndBeyondToothTrace(Exception):
+    """A face end lies beyond the reach of the circular tooth trace (the message says where)."""
+
+
+def _widest_face(blank: BlankSpec) -> float:
+    """Widest gear face [m] whose ends the circular tooth trace reaches (bisection to 0.05 mm)."""
+
+    def reached(width):
+        try:
+            _design(dataclasses.replace(blank, gear_face_width=width))
+        except _FaceEndBeyondToothTrace:
+            return False
+        except BlankDesignError:  # another limit of the blank, not this one
+            pass
+        return True
+
+    fits, fails = 0.0, blank.gear_face_width
+    while fails - fits > 5e-5:
+        trial = 0.5 * (fits + fails)
+        fits, fails = (trial, fails) if reached(trial) else (fits, trial)
+    return fits
+
+
+def _design(blank: BlankSpec) -> BlankDesign:
+    """:func:`design_blank` without the search of the face-width limit."""
     z1, z2 = blank.pinion_teeth, blank.gear_teeth
     sigma, a, b2 = blank.shaft_angle, blank.offset, blank.gear_face_width
     beta_d1, rc0 = blank.pinion_mean_spiral_angle, blank.cutter_radius
@@ -405,10 +495,8 @@ def design_blank(blank: BlankSpec) -> BlankDesign:
 
     # 7.2 basic data
     dm1, dm2 = 2.0 * rm1 * math.sin(d1), 2.0 * rm2 * math.sin(d2)
-    zeta_m = _asin(
-        2.0 * a / (dm2 + dm1 * math.cos(d2) / math.cos(d1)),
-        "offset angle in axial plane",
-        "offset_mm",
+    zeta_m = _offset_asin(
+        2.0 * a / (dm2 + dm1 * math.cos(d2) / math.cos(d1)), "offset angle in axial plane", a
     )
     zeta_mp = math.asin(math.sin(zeta_m) * math.sin(sigma) / math.cos(d1))
     ap = rm2 * math.sin(zeta_mp)
@@ -420,6 +508,11 @@ def design_blank(blank: BlankSpec) -> BlankDesign:
     alpha_n = 0.5 * (alpha_nd + alpha_nc)
     re2 = rm2 + cbe2 * b2
     ri2 = re2 - b2
+    if ri2 <= 0.0:
+        raise BlankDesignError(
+            f"gear_face_width_mm = {b2 * 1e3:.6g}: the face runs past the gear's pitch apex; "
+            f"allowed: < the gear outer cone distance {re2 * 1e3:.6g} mm"
+        )
     met = 2.0 * re2 * math.sin(d2) / z2
     be2 = re2 - rm2
     tzm2 = dm1 * math.sin(d2) / (2.0 * math.cos(d1)) - 0.5 * math.cos(zeta_m) * math.tan(dsig) * (
@@ -469,14 +562,18 @@ def design_blank(blank: BlankSpec) -> BlankDesign:
         a * math.tan(dsig) * math.cos(da2) / (rm2 * math.cos(th_a2) - tz2 * math.cos(da2))
     )
     zeta_r = (
-        math.asin(
-            a * math.cos(phi_r) * math.sin(df2) / (rm2 * math.cos(th_f2) - tz2 * math.cos(df2))
+        _offset_asin(
+            a * math.cos(phi_r) * math.sin(df2) / (rm2 * math.cos(th_f2) - tz2 * math.cos(df2)),
+            "offset angle in the root plane",
+            a,
         )
         - phi_r
     )
     zeta_o = (
-        math.asin(
-            a * math.cos(phi_o) * math.sin(da2) / (rm2 * math.cos(th_a2) - tz2 * math.cos(da2))
+        _offset_asin(
+            a * math.cos(phi_o) * math.sin(da2) / (rm2 * math.cos(th_a2) - tz2 * math.cos(da2)),
+            "offset angle in the face plane",
+            a,
         )
         - phi_o
     )
@@ -511,18 +608,26 @@ def design_blank(blank: BlankSpec) -> BlankDesign:
     b1 = be1 + bi1
 
     # 7.6 inner and outer spiral angles (face milling: circular tooth trace)
-    def gear_spiral_at(r):
-        return _asin(
-            (2.0 * rm2 * rc0 * math.sin(b2m) - rm2**2 + r**2) / (2.0 * r * rc0),
-            "spiral angle at the face ends",
-            "cutter_radius_mm",
-        )
+    def gear_spiral_at(r, end):
+        # the trace is the circle of radius rc0 through the mean point at spiral angle b2m;
+        # its centre lies at cone distance d, so it reaches cone distances |d - rc0|..d + rc0
+        sin_beta = (2.0 * rm2 * rc0 * math.sin(b2m) - rm2**2 + r**2) / (2.0 * r * rc0)
+        if not -1.0 <= sin_beta <= 1.0:
+            d = math.sqrt(rm2**2 + rc0**2 - 2.0 * rm2 * rc0 * math.sin(b2m))
+            raise _FaceEndBeyondToothTrace(
+                f"the {end} lies at gear cone distance {r * 1e3:.4g} mm, beyond the cone "
+                f"distances {abs(d - rc0) * 1e3:.4g}..{(d + rc0) * 1e3:.4g} mm that the circular "
+                f"tooth trace of cutter_radius_mm = {rc0 * 1e3:.6g} through the mean point (cone "
+                f"distance {rm2 * 1e3:.4g} mm, spiral angle {math.degrees(b2m):.4g} deg) reaches"
+            )
+        return math.asin(sin_beta)
 
     re21 = math.sqrt(rm2**2 + be1**2 + 2.0 * rm2 * be1 * math.cos(zeta_mp))
     ri21 = math.sqrt(rm2**2 + bi1**2 - 2.0 * rm2 * bi1 * math.cos(zeta_mp))
-    beta_e1 = gear_spiral_at(re21) + math.asin(ap / re21)
-    beta_i1 = gear_spiral_at(ri21) + math.asin(ap / ri21)
-    beta_e2, beta_i2 = gear_spiral_at(re2), gear_spiral_at(ri2)
+    beta_e1 = gear_spiral_at(re21, "heel of the pinion face") + math.asin(ap / re21)
+    beta_i1 = gear_spiral_at(ri21, "toe of the pinion face") + math.asin(ap / ri21)
+    beta_e2 = gear_spiral_at(re2, "heel of the gear face")
+    beta_i2 = gear_spiral_at(ri2, "toe of the gear face")
 
     # 7.7 tooth depths at the outer end
     hae1, hae2 = ham1 + be1 * math.tan(th_a1), ham2 + be2 * math.tan(th_a2)
@@ -537,14 +642,12 @@ def design_blank(blank: BlankSpec) -> BlankDesign:
     xsm2 = -blank.thickness_modification - backlash_share
     smn1 = 0.5 * mmn * math.pi + 2.0 * mmn * (xsm1 + xhm1 * math.tan(alpha_n))
     smn2 = 0.5 * mmn * math.pi + 2.0 * mmn * (xsm2 - xhm1 * math.tan(alpha_n))
-    for thickness, member in ((smn1, "pinion"), (smn2, "gear")):
-        top = thickness - 2.0 * (ham1 if member == "pinion" else ham2) * math.tan(alpha_n)
-        if top <= 0.0:
-            raise BlankDesignError(
-                f"profile_shift = {xhm1:.4g}: the {member} tooth is pointed at the mean point "
-                f"(normal top land {top * 1e3:.4g} mm); allowed: a profile shift and "
-                "thickness modification that keep the top land > 0"
-            )
+    top_lands = {
+        "pinion": smn1 - 2.0 * ham1 * math.tan(alpha_n),
+        "gear": smn2 - 2.0 * ham2 * math.tan(alpha_n),
+    }
+    if min(top_lands.values()) <= 0.0:
+        raise BlankDesignError(_pointed_tooth_message(blank, top_lands, alpha_n, backlash_share))
 
     # 7.9 remaining dimensions
     re1, ri1 = rm1 + be1, rm1 - bi1

@@ -62,8 +62,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.optimize import brentq
 
-from contact.design import BlankDesign
+from contact.design import BlankDesign, design_blank
 from contact.errors import SpecError
 from contact.gearset import BlankSpec, CutterSpec, MachineSettings
 
@@ -234,8 +235,24 @@ def generating_motion(s: MachineSettings, psi, phase: float = 0.0):
     )
 
 
-def gear_point_width(design: BlankDesign) -> float:
+def gear_point_width(design: BlankDesign, blank: BlankSpec) -> float:
     """Gear cutter point width [m]: mean normal slot width at the root.
+
+    Parameters
+    ----------
+    design : BlankDesign
+    blank : BlankSpec
+        The inputs of ``design``, named with their limits when the slot closes.
+
+    Returns
+    -------
+    float [m]
+
+    Raises
+    ------
+    SpecError
+        When the width is not positive; the message gives the larger nominal
+        pressure angle and the dedendum factor that would open the slot.
 
     Notes
     -----
@@ -243,16 +260,60 @@ def gear_point_width(design: BlankDesign) -> float:
     mean normal space width at the pitch line less the widening of the two
     straight flanks over the mean dedendum (sharp-cornered blade).
     """
+    width = _point_width(design)
+    if width <= 0.0:
+        raise SpecError(_closed_slot_message(design, blank, width))
+    return width
+
+
+def _point_width(design: BlankDesign) -> float:
     space = math.pi * design.mean_normal_module - design.gear_mean_normal_thickness
-    width = space - design.gear_mean_dedendum * (
+    return space - design.gear_mean_dedendum * (
         math.tan(design.drive_pressure_angle) + math.tan(design.coast_pressure_angle)
     )
-    if width <= 0.0:
-        raise SpecError(
-            f"gear point width {width * 1e3:.4g} mm <= 0: the gear slot closes above the root; "
-            "allowed: a smaller gear dedendum (dedendum_factor, profile_shift) or pressure angle"
+
+
+def _closed_slot_message(design: BlankDesign, blank: BlankSpec, width: float) -> str:
+    """Message of a gear slot closed above the root, with the limits that would open it.
+
+    The limit of the larger nominal pressure angle (the other held) is the root of the
+    point width over redesigned blanks; the dedendum factor enters the width only through
+    ``hfm2 = mmn (k_hfp + x_hm1)``, so ``W`` falls by ``mmn T`` per unit of it
+    (``T = tan alpha_nD + tan alpha_nC``) and its limit is ``k_hfp + W / (mmn T)``.
+    """
+    pressure = {"drive": blank.drive_pressure_angle, "coast": blank.coast_pressure_angle}
+    flank = max(pressure, key=pressure.get)
+    other = "coast" if flank == "drive" else "drive"
+    name = f"{flank}_pressure_angle"
+
+    def width_at(angle):
+        return _point_width(design_blank(dataclasses.replace(blank, **{name: angle})))
+
+    limits = []
+    lower = next((a for a in pressure[flank] * np.linspace(0.9, 0.1, 9) if width_at(a) > 0.0), None)
+    if lower is not None:
+        angle = brentq(width_at, lower, pressure[flank], xtol=1e-7)
+        limits.append(
+            f"{name}_deg < {math.degrees(angle):.4g} at {other}_pressure_angle_deg = "
+            f"{math.degrees(pressure[other]):.6g}"
         )
-    return width
+    tangents = math.tan(design.drive_pressure_angle) + math.tan(design.coast_pressure_angle)
+    dedendum_max = blank.dedendum_factor + width / (design.mean_normal_module * tangents)
+    if dedendum_max > 0.0:
+        limits.append(
+            f"dedendum_factor < {dedendum_max:.4g} (now {blank.dedendum_factor:.6g}) at these "
+            "pressure angles"
+        )
+    return (
+        f"drive_pressure_angle_deg = {math.degrees(pressure['drive']):.6g}, "
+        f"coast_pressure_angle_deg = {math.degrees(pressure['coast']):.6g}: the gear slot closes "
+        "above the root: straight gear blades at the generated pressure angles "
+        f"{math.degrees(design.drive_pressure_angle):.4g} / "
+        f"{math.degrees(design.coast_pressure_angle):.4g} deg over the gear mean dedendum "
+        f"{design.gear_mean_dedendum * 1e3:.4g} mm leave a point width (pi mmn - smn2) - hfm2 "
+        f"(tan alpha_nD + tan alpha_nC) = {width * 1e3:.4g} mm; allowed: "
+        + (", or ".join(limits) or "smaller pressure angles")
+    )
 
 
 def _mean_root_point(design: BlankDesign) -> tuple[float, float, float]:
@@ -307,7 +368,7 @@ def gear_settings_from_blank(
             sign * design.cutter_radius * math.cos(beta),
         ]
     )
-    width = gear_point_width(design)
+    width = gear_point_width(design, blank)
     if flank == "drive":
         blade, radius, angle = (
             "inside",
@@ -400,6 +461,8 @@ def assembly_from_blank(
 ) -> Assembly:
     """Place the pinion relative to the gear from the blank (shaft angle 90 deg).
 
+    The only shaft angle :func:`contact.design.design_blank` accepts.
+
     Parameters
     ----------
     design : BlankDesign
@@ -415,11 +478,6 @@ def assembly_from_blank(
         the gear centre) the one whose relative velocity at the pitch point
         runs along the gear tooth trace (Litvin & Fuentes 2004 [1]_, 22.3).
     """
-    if abs(blank.shaft_angle - 0.5 * math.pi) > 1e-12:
-        raise SpecError(
-            f"shaft_angle_deg = {math.degrees(blank.shaft_angle):g}: the assembly "
-            "builder supports 90 deg only; allowed: 90"
-        )
     e = blank.offset
     tzm1 = design.pinion_crossing_point_to_mean_point
     tzm2 = design.gear_crossing_point_to_mean_point

@@ -67,6 +67,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import numbers
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
@@ -110,6 +111,34 @@ def _unknown(kind: str, name: str, available, *, where: str = "") -> Misalignmen
     return MisalignmentError(str(unknown_name_error(kind, name, available, where=where)))
 
 
+def _is_number(value) -> bool:
+    """A real number (Python or numpy), not a bool."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def _shown(value) -> str:
+    """A number as plain text (``50`` rather than ``np.float64(50.0)``), anything else as repr."""
+    return f"{float(value):g}" if _is_number(value) else repr(value)
+
+
+def _numbers(raw, where: str, key: str) -> np.ndarray:
+    """A number or a sequence of numbers as a 1-D float array; anything else raises."""
+    entries = list(raw) if isinstance(raw, list | tuple | np.ndarray) else [raw]
+    if not all(_is_number(v) for v in entries):
+        raise MisalignmentError(
+            f"{where}: key {key!r} = {raw!r}; allowed: a number or a list of numbers (one per row)"
+        )
+    values = np.asarray(entries, dtype=float)
+    if not np.all(np.isfinite(values)):
+        raise MisalignmentError(f"{where}: key {key!r} = {raw!r}; allowed: finite numbers")
+    return values
+
+
+def _field_keys(names) -> str:
+    """File keys of canonical fields: ``delta_e_<unit> or delta_y_<unit>, ...``."""
+    return ", ".join(" or ".join(f"{base}_<unit>" for base in _FIELDS[name][0]) for name in names)
+
+
 @dataclass(frozen=True)
 class Misalignment:
     """Relative displacement of pinion and gear from their nominal mounting (SI).
@@ -134,9 +163,9 @@ class Misalignment:
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
-            if not (isinstance(value, int | float | np.floating) and math.isfinite(value)):
+            if not (_is_number(value) and math.isfinite(value)):
                 raise MisalignmentError(
-                    f"Misalignment: {f.name} = {value!r}; allowed: finite number"
+                    f"Misalignment: {f.name} = {_shown(value)}; allowed: finite number"
                 )
             object.__setattr__(self, f.name, float(value))
 
@@ -180,8 +209,8 @@ class Misalignment:
 
         Examples
         --------
-        >>> Misalignment.from_mapping({"delta_y_um": -128.6, "delta_p_um": 101.6}).delta_e
-        -0.0001286
+        >>> Misalignment.from_mapping({"delta_y_um": -125.0, "delta_p_um": 100.0}).delta_e
+        -0.000125
         """
         values = _read_fields(
             {key: [value] for key, value in mapping.items()}, where, allow_missing=True
@@ -208,19 +237,13 @@ def _read_fields(columns: Mapping, where: str, *, allow_missing: bool) -> dict[s
                 f"{where}: keys {found[name][0]!r} and {key!r} both give {name} "
                 "(ΔE = ΔY, ΔG = ΔW); give one of them"
             )
-        try:
-            numbers = np.asarray(raw, dtype=float)
-        except (TypeError, ValueError):
-            raise MisalignmentError(f"{where}: key {key!r} = {raw!r} is not a number") from None
-        if not np.all(np.isfinite(numbers)):
-            raise MisalignmentError(f"{where}: key {key!r} = {raw!r}; allowed: finite numbers")
-        found[name] = (key, to_si(numbers, unit, quantity, where=f"{where} key {key!r}"))
+        values = _numbers(raw, where, key)
+        found[name] = (key, to_si(values, unit, quantity, where=f"{where} key {key!r}"))
     if not allow_missing:
         missing = [name for name in _FIELDS if name not in found]
         if missing:
-            names = ", ".join(" or ".join(f"{b}_<unit>" for b in _FIELDS[m][0]) for m in missing)
-            raise MisalignmentError(f"{where}: missing {names}")
-    return {name: np.atleast_1d(values) for name, (_, values) in found.items()}
+            raise MisalignmentError(f"{where}: missing {_field_keys(missing)}")
+    return {name: values for name, (_, values) in found.items()}
 
 
 @dataclass(frozen=True, eq=False)
@@ -236,7 +259,7 @@ class _Direction:
             t, v = np.concatenate(([0.0], t)), np.vstack((np.zeros(4), v))
         if not (0.0 <= torque <= t[-1]):
             raise MisalignmentError(
-                f"{where}: torque {torque!r} N·m is outside the table's range [0, {t[-1]:g}] N·m; "
+                f"{where}: torque {torque:g} N·m is outside the table's range [0, {t[-1]:g}] N·m; "
                 "add rows up to that torque (the table is not extrapolated)"
             )
         row = [float(np.interp(torque, t, v[:, k])) for k in range(4)]
@@ -377,14 +400,14 @@ def _checked_direction(torque: np.ndarray, values: np.ndarray, where: str) -> _D
     if np.any(~np.isfinite(torque)) or np.any(torque < 0.0):
         k = int(np.argmax(~np.isfinite(torque) | (torque < 0.0)))
         raise MisalignmentError(
-            f"{where}: torque {torque[k]!r} N·m in row {k + 1}; allowed: finite >= 0 "
+            f"{where}: torque {torque[k]:g} N·m in row {k + 1}; allowed: finite >= 0 "
             "(the pinion torque magnitude; the direction gives the flank)"
         )
     if np.any(np.diff(torque) <= 0.0):
         k = int(np.argmax(np.diff(torque) <= 0.0)) + 1
         raise MisalignmentError(
-            f"{where}: torque {torque[k]!r} N·m in row {k + 1} does not exceed the previous "
-            f"{torque[k - 1]!r} N·m; rows must be strictly increasing in torque"
+            f"{where}: torque {torque[k]:g} N·m in row {k + 1} does not exceed the previous "
+            f"{torque[k - 1]:g} N·m; rows must be strictly increasing in torque"
         )
     if values.shape != (torque.size, 4):
         raise MisalignmentError(
@@ -408,19 +431,14 @@ def _direction(table: Mapping, where: str, full_load_torque: float | None) -> _D
                 f"{where}: load_percent needs the full-load torque (key "
                 "full_load_torque_<unit>, or the full_load_torque argument)"
             )
-        percent = np.atleast_1d(np.asarray(table.pop("load_percent"), dtype=float))
-        torque = percent / 100.0 * full_load_torque
+        torque = (
+            _numbers(table.pop("load_percent"), where, "load_percent") / 100.0 * full_load_torque
+        )
     elif len(torque_keys) == 1:
         key = torque_keys[0]
         unit = unit_suffix(key, "torque")
-        torque = np.atleast_1d(
-            to_si(
-                np.asarray(table.pop(key), dtype=float),
-                unit,
-                "torque",
-                where=f"{where} key {key!r}",
-            )
-        )
+        values = _numbers(table.pop(key), where, key)
+        torque = to_si(values, unit, "torque", where=f"{where} key {key!r}")
     else:
         raise MisalignmentError(
             f"{where}: give the torque of each row as torque_<unit> (unit one of "
@@ -437,11 +455,14 @@ def _direction(table: Mapping, where: str, full_load_torque: float | None) -> _D
     )
 
 
-def _full_load(value, where: str) -> float | None:
+def _full_load(value, where: str, unit: str = "N·m") -> float | None:
+    """The full-load torque (in ``unit``) checked finite and > 0; ``None`` passes."""
     if value is None:
         return None
-    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-        raise MisalignmentError(f"{where}: full-load torque {value!r} N·m; allowed: finite > 0")
+    if not (_is_number(value) and math.isfinite(value) and value > 0):
+        raise MisalignmentError(
+            f"{where}: full-load torque {_shown(value)} {unit}; allowed: finite > 0"
+        )
     return float(value)
 
 
@@ -471,21 +492,26 @@ def read_misalignment_table(path, *, full_load_torque: float | None = None) -> M
         raise MisalignmentError(f"{where}: misalignment file not found")
     if path.suffix.lower() == ".toml":
         try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
+            data = tomllib.loads(path.read_text(encoding="utf-8-sig"))
         except tomllib.TOMLDecodeError as err:
             raise MisalignmentError(f"{where}: not valid TOML: {err}") from None
         source = data.pop("source", where)
         load_keys = [k for k in data if unit_suffix(k, "full_load_torque")]
         if load_keys:
             key = load_keys[0]
-            full_load_torque = _full_load(
-                to_si(data.pop(key), unit_suffix(key, "full_load_torque"), "torque", where=where),
-                f"{where} key {key!r}",
+            unit = unit_suffix(key, "full_load_torque")
+            full_load_torque = to_si(
+                _full_load(data.pop(key), f"{where} key {key!r}", unit), unit, "torque", where=where
             )
-        for key in data:
+        for key, value in data.items():
             if key not in DIRECTIONS:
                 raise _unknown(
                     "key", key, ["source", "full_load_torque_<unit>", *DIRECTIONS], where=where
+                )
+            if not isinstance(value, dict):
+                raise MisalignmentError(
+                    f"{where}: {key} = {value!r}: must be a table [{key}] with torque_<unit> or "
+                    f"load_percent and {_field_keys(_FIELDS)}, each a list with one value per row"
                 )
         directions = {
             d: _direction(data[d], f"{where} [{d}]", _full_load(full_load_torque, where))
@@ -495,7 +521,7 @@ def read_misalignment_table(path, *, full_load_torque: float | None = None) -> M
         return MisalignmentTable(directions, source=str(source))
     if path.suffix.lower() != ".csv":
         raise MisalignmentError(f"{where}: unknown file type {path.suffix!r}; allowed: .toml, .csv")
-    with path.open(newline="", encoding="utf-8") as stream:
+    with path.open(newline="", encoding="utf-8-sig") as stream:
         rows = [
             (number, [cell.strip() for cell in row])
             for number, row in enumerate(csv.reader(stream), start=1)

@@ -3,6 +3,7 @@
 import dataclasses
 import itertools
 import math
+import re
 
 import pytest
 
@@ -326,3 +327,83 @@ def test_seed002_pair_reproduces_its_table_of_basic_parameters():
     assert d["pinion_mean_spiral_angle_deg"] == pytest.approx(48.93, abs=5e-3)
     assert d["gear_outer_cone_distance_mm"] == pytest.approx(84.72, abs=1e-6)
     assert d["pinion_outer_cone_distance_mm"] == pytest.approx(97.19, abs=1e-2)
+
+
+def _van_blank(**change):
+    return dataclasses.replace(load_gearset("mohammadpour2014_13x36").blank, **change)
+
+
+def _number_after(text, message):
+    return float(re.search(re.escape(text) + r" ?(-?[\d.]+)", message).group(1))
+
+
+def test_shaft_angle_other_than_90_deg_is_rejected_naming_key_value_and_allowed_value():
+    with pytest.raises(BlankDesignError, match=r"^shaft_angle_deg = 10: .*allowed: 90$"):
+        design_blank(_van_blank(shaft_angle=math.radians(10.0)))
+
+
+def test_offset_without_pitch_cones_names_offset_and_the_smaller_gear_radius():
+    # a 1:1 hypoid (8 x 8) with a 35 mm offset: no wheel offset angle eta gives real
+    # pitch cones, sin(eps2) = (a - rmn1 sin eta) / rmpt2 > 1
+    blank = dataclasses.replace(
+        load_gearset("seed002_8x41").blank,
+        gear_teeth=8,
+        offset=35e-3,
+        pinion_mean_spiral_angle=math.radians(20.0),
+    )
+    with pytest.raises(
+        BlankDesignError, match=r"^offset_mm = 35: .*allowed: a smaller offset_mm"
+    ) as err:
+        design_blank(blank)
+    assert _number_after("mean pitch radius is", str(err.value)) < 35.0
+
+
+def test_offset_too_large_for_the_face_cone_names_offset():
+    blank = dataclasses.replace(
+        load_gearset("iso23509_f3_13x42").blank,
+        offset=75e-3,
+        pinion_mean_spiral_angle=math.radians(35.0),
+    )
+    with pytest.raises(BlankDesignError, match=r"^offset_mm = 75: .*face plane"):
+        design_blank(blank)
+
+
+def test_pointed_teeth_name_addendum_factor_with_its_analytic_limit():
+    # top land = mmn (pi/2 + 2 x_smn - 2 k_hap tan(alpha_n)) with x_smn = 0, no backlash and
+    # alpha_n = (20 + 22.5) / 2 deg: k_hap < pi / (4 tan(21.25 deg)) = 2.0196
+    limit = math.pi / (4.0 * math.tan(math.radians(21.25)))
+    with pytest.raises(BlankDesignError) as err:
+        design_blank(_van_blank(addendum_factor=3.0))
+    message = str(err.value)
+    assert message.startswith("addendum_factor = 3, thickness_modification = 0: the pinion and")
+    assert f"allowed: addendum_factor < {limit:.4g}" in message
+    design_blank(_van_blank(addendum_factor=limit - 0.01))
+    with pytest.raises(BlankDesignError, match="pointed"):
+        design_blank(_van_blank(addendum_factor=limit + 0.01))
+
+
+def test_pointed_gear_tooth_gives_the_thickness_modification_range():
+    # gear top land > 0 for x_smn < pi/4 - tan(21.25 deg) = 0.3965 (k_hap = 1), pinion for > -0.3965
+    bound = 0.25 * math.pi - math.tan(math.radians(21.25))
+    with pytest.raises(BlankDesignError) as err:
+        design_blank(_van_blank(thickness_modification=0.45))
+    message = str(err.value)
+    assert message.startswith("addendum_factor = 1, thickness_modification = 0.45: the gear tooth")
+    assert f"thickness_modification between {-bound:.4g} and {bound:.4g}" in message
+
+
+def test_face_too_wide_for_the_tooth_trace_names_face_width_and_its_limit():
+    with pytest.raises(BlankDesignError) as err:
+        design_blank(_van_blank(gear_face_width=90e-3))
+    message = str(err.value)
+    assert message.startswith("gear_face_width_mm = 90: too wide for the tooth trace")
+    widest = _number_after("allowed: gear_face_width_mm <=", message)
+    design_blank(_van_blank(gear_face_width=widest * 1e-3))
+    with pytest.raises(BlankDesignError, match="too wide for the tooth trace"):
+        design_blank(_van_blank(gear_face_width=(widest + 0.2) * 1e-3))
+
+
+def test_face_past_the_pitch_apex_names_face_width():
+    blank = dataclasses.replace(load_gearset("iso23509_f3_13x42").blank, gear_face_width=90e-3)
+    with pytest.raises(BlankDesignError, match=r"^gear_face_width_mm = 90: .*pitch apex"):
+        design_blank(blank)
