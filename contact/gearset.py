@@ -13,7 +13,14 @@ every dataclass below holds SI values (m, rad). Tables:
 ``[machine.gear.drive]``, ``[machine.gear.coast]``, ``[machine.pinion.drive]``,
 ``[machine.pinion.coast]`` (optional)
     :class:`MachineSettings` given by the user (e.g. from a summary sheet);
-    when absent they are derived (:mod:`contact.machine`).
+    when absent they are derived (:mod:`contact.machine`). The gear is
+    formate-cut (no ``ratio_of_roll``), the pinion generated (``ratio_of_roll``
+    required); the outside blade cuts the pinion drive and gear coast flanks
+    (concave), the inside blade the others. A given pinion flank's angular
+    position on its blank (its phase, which sets the tooth thickness) is not
+    read: it is the one at which it touches the gear flank at the mean point's
+    mesh position, the zero-backlash rule the synthesized pinion meets by
+    construction (:func:`contact.surfaces.build_geometry`).
 ``[easeoff]`` (optional)
     :class:`EaseOffSpec`, seed-002 ease-off design parameters.
 ``[relief]`` (optional)
@@ -34,7 +41,7 @@ from dataclasses import dataclass, field
 from os import PathLike
 from pathlib import Path
 
-from contact.errors import SpecError
+from contact.errors import SpecError, unknown_name_error
 from contact.units import UNITS
 
 __all__ = [
@@ -45,6 +52,7 @@ __all__ = [
     "EaseOffSpec",
     "ReliefSpec",
     "GearSet",
+    "BLADE",
     "read_gearset",
     "to_file_units",
     "MM",
@@ -428,9 +436,26 @@ class ReliefSpec:
                 )
 
 
+#: members and flanks of the ``[machine.MEMBER.FLANK]`` tables
+MEMBERS = ("pinion", "gear")
+FLANKS = ("drive", "coast")
+#: blade cutting each member's flank: the outside blade cuts the concave side
+BLADE = {
+    ("pinion", "drive"): "outside",
+    ("pinion", "coast"): "inside",
+    ("gear", "drive"): "inside",
+    ("gear", "coast"): "outside",
+}
+
+
 @dataclass(frozen=True)
 class GearSet:
-    """A complete gear-set specification (SI)."""
+    """A complete gear-set specification (SI).
+
+    ``{member}_machine_{flank}`` are the user-given settings of
+    ``[machine.MEMBER.FLANK]`` (``None``: derived); each must use the blade
+    of :data:`BLADE`, a pinion's a ratio of roll, a gear's none.
+    """
 
     name: str
     blank: BlankSpec
@@ -445,6 +470,37 @@ class GearSet:
     description: str = ""
     source: str = ""
     source_file: str | None = None
+
+    def __post_init__(self):
+        where = f"{self.source_file}: " if self.source_file else ""
+        for (member, flank), blade in BLADE.items():
+            s = self.machine_settings(member, flank)
+            if s is None:
+                continue
+            table = f"{where}[machine.{member}.{flank}]"
+            if s.blade != blade:
+                side = "concave" if blade == "outside" else "convex"
+                raise SpecError(
+                    f"{table} blade = {s.blade!r}: the {member}'s {flank} flank is its {side} "
+                    f"side, cut by the {blade} blade; allowed: {blade!r}"
+                )
+            if member == "pinion" and s.ratio_of_roll is None:
+                raise SpecError(
+                    f"{table} ratio_of_roll: missing; the pinion is generated, its settings "
+                    "need the ratio of roll"
+                )
+            if member == "gear" and (
+                s.ratio_of_roll is not None or s.modified_roll_c or s.modified_roll_d
+            ):
+                raise SpecError(
+                    f"{table} ratio_of_roll = {s.ratio_of_roll!r}, modified_roll_c = "
+                    f"{s.modified_roll_c!r}, modified_roll_d = {s.modified_roll_d!r}: the gear "
+                    "is formate-cut (no roll); allowed: none of these keys"
+                )
+
+    def machine_settings(self, member: str, flank: str) -> MachineSettings | None:
+        """User-given settings of ``[machine.MEMBER.FLANK]`` (``None``: derived)."""
+        return getattr(self, f"{member}_machine_{flank}")
 
 
 def _from_table(cls, table: dict, file, section: str):
@@ -485,6 +541,43 @@ def _from_table(cls, table: dict, file, section: str):
         raise SpecError(f"{file}: [{section}] {err}") from None
 
 
+def _subtable(parent: dict, key: str, path, section: str) -> dict:
+    """The table ``parent[key]`` (empty if absent); a value that is not a table is an error."""
+    value = parent.get(key, {})
+    if not isinstance(value, dict):
+        raise SpecError(
+            f"{path}: {section} = {value!r}: must be a table ([{section}] with its keys)"
+        )
+    return value
+
+
+def _machine_tables(data: dict, path) -> dict:
+    """``{(member, flank): table}`` of the given ``[machine.MEMBER.FLANK]`` tables.
+
+    Every key below ``machine`` must be a member, below it a flank (a
+    misspelt name would otherwise leave the settings derived without a word).
+    """
+    machine = _subtable(data, "machine", path, "machine")
+    out = {}
+    for member in machine:
+        if member not in MEMBERS:
+            raise unknown_name_error(
+                "table", f"machine.{member}", [f"machine.{m}" for m in MEMBERS], where=str(path)
+            )
+        tables = _subtable(machine, member, path, f"machine.{member}")
+        for flank in tables:
+            if flank not in FLANKS:
+                raise unknown_name_error(
+                    "table",
+                    f"machine.{member}.{flank}",
+                    [f"machine.{member}.{f}" for f in FLANKS],
+                    where=str(path),
+                )
+            section = f"machine.{member}.{flank}"
+            out[member, flank] = _subtable(tables, flank, path, section)
+    return out
+
+
 def read_gearset(path: str | PathLike) -> GearSet:
     """Read a gear-set TOML file into a :class:`GearSet` (SI).
 
@@ -496,14 +589,20 @@ def read_gearset(path: str | PathLike) -> GearSet:
     Raises
     ------
     SpecError
-        Unknown or missing keys (with the closest valid key), wrong types,
-        out-of-range values; the message names the file and table.
+        Missing file, unknown or missing keys and tables (with the closest
+        valid name), wrong types, out-of-range values; the message names the
+        file and table.
     """
     path = Path(path)
     try:
         data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as err:
         raise SpecError(f"{path}: not valid TOML: {err}") from None
+    except OSError as err:
+        raise SpecError(
+            f"{path}: cannot read the gear-set file ({err.strerror}); allowed: an existing "
+            "TOML file or a preset name (contact.gearsets.list_gearsets())"
+        ) from None
     top = {
         "name",
         "description",
@@ -524,26 +623,32 @@ def read_gearset(path: str | PathLike) -> GearSet:
             )
     if "blank" not in data:
         raise SpecError(f"{path}: missing table [blank]")
-    machine = data.get("machine", {})
-    pinion = machine.get("pinion", {})
-    gear = machine.get("gear", {})
+    machine = _machine_tables(data, path)
 
-    def optional(table, cls, section):
-        return None if table is None else _from_table(cls, table, path, section)
+    def table(cls, section):
+        return _from_table(cls, _subtable(data, section, path, section), path, section)
+
+    def optional(cls, section):
+        return table(cls, section) if section in data else None
+
+    def settings(member, flank):
+        given = machine.get((member, flank))
+        section = f"machine.{member}.{flank}"
+        return None if given is None else _from_table(MachineSettings, given, path, section)
 
     return GearSet(
         name=str(data.get("name", path.stem)),
         description=str(data.get("description", "")),
         source=str(data.get("source", "")),
-        blank=_from_table(BlankSpec, data["blank"], path, "blank"),
-        cutter=_from_table(CutterSpec, data.get("cutter", {}), path, "cutter"),
-        synthesis=_from_table(SynthesisSpec, data.get("synthesis", {}), path, "synthesis"),
-        gear_machine_drive=optional(gear.get("drive"), MachineSettings, "machine.gear.drive"),
-        gear_machine_coast=optional(gear.get("coast"), MachineSettings, "machine.gear.coast"),
-        pinion_machine_drive=optional(pinion.get("drive"), MachineSettings, "machine.pinion.drive"),
-        pinion_machine_coast=optional(pinion.get("coast"), MachineSettings, "machine.pinion.coast"),
-        easeoff=optional(data.get("easeoff"), EaseOffSpec, "easeoff"),
-        relief=optional(data.get("relief"), ReliefSpec, "relief"),
+        blank=table(BlankSpec, "blank"),
+        cutter=table(CutterSpec, "cutter"),
+        synthesis=table(SynthesisSpec, "synthesis"),
+        gear_machine_drive=settings("gear", "drive"),
+        gear_machine_coast=settings("gear", "coast"),
+        pinion_machine_drive=settings("pinion", "drive"),
+        pinion_machine_coast=settings("pinion", "coast"),
+        easeoff=optional(EaseOffSpec, "easeoff"),
+        relief=optional(ReliefSpec, "relief"),
         source_file=str(path),
     )
 

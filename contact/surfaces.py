@@ -86,6 +86,7 @@ __all__ = [
     "FlankPair",
     "HypoidGeometry",
     "build_geometry",
+    "place_given_pinion",
     "tooth_contact",
     "conjugate_pinion",
     "check_teeth",
@@ -821,8 +822,25 @@ def _blade_start(surface) -> float:
     return surface.blade_start
 
 
-def solve_grid(surface, rho, z, u0, v0, psi0=0.0, *, fillet: bool = False, strict: bool = True):
+def solve_grid(
+    surface,
+    rho,
+    z,
+    u0,
+    v0,
+    psi0=0.0,
+    *,
+    fillet: bool = False,
+    strict: bool = True,
+    where: str = "",
+):
     """:func:`solve_axial` on a 2-D ``(rho, z)`` grid by :func:`continuation`.
+
+    Parameters
+    ----------
+    where : str
+        The flank and its blade (file, member, flank, edge-radius key) that
+        the error of a grid beyond the straight blade names.
 
     Returns
     -------
@@ -855,9 +873,14 @@ def solve_grid(surface, rho, z, u0, v0, psi0=0.0, *, fillet: bool = False, stric
     start = _blade_start(surface) - _ROUND_OFF
     if not fillet and np.any(u < start):
         if strict:
+            prefix = f"{where}: " if where else ""
             raise NoSurfaceSolutionError(
-                "part of the grid lies beyond the blade's straight part (in the fillet or "
-                "undercut region); the machine settings do not generate the flank there"
+                f"{prefix}part of the grid lies beyond the blade's straight part (in the fillet "
+                f"or undercut region): it needs blade length {np.nanmin(u) * 1e3:.4g} mm from "
+                f"the tip, the straight blade starts at {start * 1e3:.4g} mm; allowed: the "
+                "grid on the straight blade; change: a smaller blade edge radius, a larger "
+                "dedendum_factor (clearance below the working depth) or settings that do not "
+                "undercut the flank"
             )
         u = np.where(u < start, np.nan, u)
     ok = np.isfinite(u)
@@ -1138,8 +1161,11 @@ class FlankPair:
     mean_point, mean_normal : ndarray (3,)
         Mean contact point and gear flank normal in ``S_h`` at those rotations.
     gear_mean_parameters : (u, v)
-    pinion_mean_parameters : (u, v, psi) or None
-        ``None`` for user-given pinion settings (their mean contact is found by TCA).
+        Gear flank parameters at the mean point.
+    pinion_mean_parameters : (u, v, psi)
+        Pinion flank parameters and generating roll where it touches the gear
+        at the reference rotations: the mean point itself for synthesized
+        settings, next to it for user-given ones.
     """
 
     flank: str
@@ -1153,7 +1179,7 @@ class FlankPair:
     mean_point: np.ndarray
     mean_normal: np.ndarray
     gear_mean_parameters: tuple
-    pinion_mean_parameters: tuple | None
+    pinion_mean_parameters: tuple
 
 
 @dataclass(frozen=True)
@@ -1201,11 +1227,6 @@ class HypoidGeometry:
                 (*fp.gear_mean_parameters, 0.0),
             )
         if member == "pinion":
-            if fp.pinion_mean_parameters is None:
-                raise NoSurfaceSolutionError(
-                    "pinion settings given by the user: no mean point "
-                    "known to start the grid from; run TCA first"
-                )
             return (
                 self.pinion_section,
                 fp.pinion_surface,
@@ -1263,7 +1284,22 @@ class HypoidGeometry:
             _, _, _, mates = self.conjugate_grid(flank, n_length, n_depth)
             rho = np.hypot(mates.r[..., 0], mates.r[..., 1])[:, ::-1]
             z = mates.r[..., 2][:, ::-1]
-        return solve_grid(surface, rho, z, u0, v0, psi0, strict=strict)
+        return solve_grid(
+            surface, rho, z, u0, v0, psi0, strict=strict, where=self._blade_source(member, flank)
+        )
+
+    def _blade_source(self, member: str, flank: str) -> str:
+        """``FILE: MEMBER FLANK flank (blade edge radius KEY = VALUE mm)`` for messages."""
+        file = self.gearset.source_file
+        settings = self._member_surface(member, flank)[2]
+        if self.gearset.machine_settings(member, flank) is None:
+            key = f"[cutter] {member}_edge_radius_mm"
+        else:
+            key = f"[machine.{member}.{flank}] edge_radius_mm"
+        return (
+            f"{file + ': ' if file else ''}{member} {flank} flank (blade edge radius {key} = "
+            f"{settings.edge_radius * 1e3:.4g} mm)"
+        )
 
     def fillet_grid(
         self,
@@ -1435,7 +1471,11 @@ def build_geometry(gearset, *, check: bool = True) -> HypoidGeometry:
 
     Gear settings come from the blank (:func:`contact.machine.gear_settings_from_blank`)
     unless given; pinion settings from local synthesis at the mean point
-    (:func:`contact.machine.synthesize_pinion`) unless given.
+    (:func:`contact.machine.synthesize_pinion`) unless given. A given pinion
+    flank is placed on its blank (its phase) so that it touches the gear flank
+    at the reference rotations, as a synthesized one does at the mean point
+    (:func:`place_given_pinion`): both flank pairs then touch at
+    ``phi2 - phi1 N1/N2 = 0``, zero backlash at the mean point.
 
     Parameters
     ----------
@@ -1499,7 +1539,11 @@ def build_geometry(gearset, *, check: bool = True) -> HypoidGeometry:
         fixed = patch.transformed(gear_to_fixed)
         point, normal = fixed.r, fixed.n
         if given_pinion[flank] is not None:
-            pin_settings, phase, pin_params = given_pinion[flank], 0.0, None
+            pin_settings = given_pinion[flank]
+            body_point = np.linalg.inv(pinion_to_fixed) @ np.append(point, 1.0)
+            phase, pin_params = _phase_through_point(
+                pin_settings, body_point[:3], _given_table(gearset, flank)
+            )
         else:
             start, phase = conjugate_pinion_settings(
                 settings,
@@ -1543,9 +1587,156 @@ def build_geometry(gearset, *, check: bool = True) -> HypoidGeometry:
         drive=pairs["drive"],
         coast=pairs["coast"],
     )
+    for flank, given in given_pinion.items():
+        if given is not None:
+            geometry = dataclasses.replace(geometry, **{flank: place_given_pinion(geometry, flank)})
     if check:
         check_teeth(geometry)
     return geometry
+
+
+def _given_table(gearset, flank: str) -> str:
+    """``FILE: [machine.pinion.FLANK]``, where a given pinion flank's settings come from."""
+    where = f"{gearset.source_file}: " if gearset.source_file else ""
+    return f"{where}[machine.pinion.{flank}]"
+
+
+def _phase_through_point(settings: MachineSettings, point, table: str):
+    """Phase [rad] that puts a generated pinion flank through a body-frame point.
+
+    Parameters
+    ----------
+    settings : MachineSettings
+        Pinion settings of the flank.
+    point : ndarray (3,) [m]
+        Target point in the pinion body frame.
+    table : str
+        Where the settings come from (for the error message).
+
+    Returns
+    -------
+    (phase, (u, v, psi))
+        Phase [rad] (:func:`contact.machine.generating_motion`) and the flank
+        parameters [m, rad, rad] at the point.
+
+    Raises
+    ------
+    NoSurfaceSolutionError
+        The flank does not reach the point's axial coordinates.
+
+    Notes
+    -----
+    A phase turns the generated flank about the pinion axis and leaves its
+    parameters, so the flank of phase 0 is solved at the point's axial
+    coordinates ``(rho, z)`` (:func:`solve_axial`) and turned by the azimuth
+    between its solution and the point. The solve starts at cradle roll 0
+    from the point of the circle ``(rho, z)`` nearest the cutter body along
+    its axis (the part of the circle in the tooth space the blade sweeps).
+    """
+    from contact.machine import generating_motion
+
+    surface = generated_pinion(settings)
+    cutter_to_body = generating_motion(settings, 0.0)[0]
+    axis = cutter_to_body[:3, 2]
+    rho, z = math.hypot(point[0], point[1]), float(point[2])
+    azimuth = math.atan2(-axis[1], -axis[0])
+    local = np.linalg.inv(cutter_to_body) @ np.array(
+        [rho * math.cos(azimuth), rho * math.sin(azimuth), z, 1.0]
+    )
+    u0, v0 = -local[2] / math.cos(settings.blade_angle), math.atan2(local[1], local[0])
+    try:
+        u, v, psi, patch = solve_axial(surface, rho, z, u0, v0, 0.0)
+    except NoSurfaceSolutionError as err:
+        raise NoSurfaceSolutionError(
+            f"{table}: the settings do not generate a pinion flank through the gear's mean "
+            f"point ({err}); allowed: settings whose flank reaches the mean point"
+        ) from None
+    phase = math.atan2(point[1], point[0]) - math.atan2(patch.r[1], patch.r[0])
+    return phase, (float(u), float(v), float(psi))
+
+
+def place_given_pinion(geometry: HypoidGeometry, flank: str) -> FlankPair:
+    """The flank pair with its pinion turned on its blank to touch the gear at the reference.
+
+    Parameters
+    ----------
+    geometry : HypoidGeometry
+        With the pinion flank through the gear's mean point (its phase and
+        parameters there, as :func:`build_geometry` sets them for given settings).
+    flank : {"drive", "coast"}
+
+    Returns
+    -------
+    FlankPair
+        ``pinion_phase`` [rad] at which the pair touches with pinion and gear
+        at their reference rotations (``phi1 = phi2 = 0``: zero transmission
+        error there), ``pinion_surface`` of that phase, and that contact as
+        the pair's mean point (``mean_point``, ``mean_normal``,
+        ``gear_mean_parameters``, ``pinion_mean_parameters``).
+
+    Raises
+    ------
+    NoSurfaceSolutionError
+        No tooth contact near the mean point, or one off the gear's face.
+
+    Notes
+    -----
+    Turning the pinion body frame by ``d`` relative to its flank (the phase)
+    is turning the pinion by ``p d`` (``p`` its forward sense,
+    :meth:`contact.machine.Assembly.pinion_rotation`). The pinion rotation
+    ``phi1*`` at which the pair touches with the gear at its reference
+    (``phi2(phi1*) = 0``, :func:`tooth_contact`, the TCA kernel) is found by the
+    secant method; the phase grows by ``p phi1*``. Synthesized settings
+    touch the gear at its mean point by construction: ``phi1* = 0``, and the
+    contact is the mean point.
+    """
+    from scipy.optimize import root_scalar
+
+    fp = geometry.flank(flank)
+    guess = np.array([*fp.pinion_mean_parameters[:2], *fp.gear_mean_parameters, 0.0])
+    table = _given_table(geometry.gearset, flank)
+
+    def contact(geo, phi1):
+        try:
+            c = tooth_contact(geo, flank, phi1, guess)
+        except NoSurfaceSolutionError as err:
+            raise NoSurfaceSolutionError(
+                f"{table}: the pinion flank does not touch the gear flank near its mean point "
+                f"({err}); allowed: settings whose flank meets the gear's at the mean point"
+            ) from None
+        # cutter angles and gear rotation are periodic: the solution nearest the guess
+        x = c["parameters"].copy()
+        periodic = [1, 3, 4]
+        turn = np.remainder(x[periodic] - guess[periodic] + np.pi, 2.0 * np.pi) - np.pi
+        x[periodic] = guess[periodic] + turn
+        return x, c
+
+    roll = root_scalar(
+        lambda phi1: contact(geometry, phi1)[0][4], x0=0.0, x1=1e-6, method="secant", xtol=1e-15
+    ).root
+    phase = fp.pinion_phase + geometry.assembly.pinion_sense * roll
+    placed = dataclasses.replace(
+        fp, pinion_phase=phase, pinion_surface=generated_pinion(fp.pinion_settings, phase)
+    )
+    x, c = contact(dataclasses.replace(geometry, **{flank: placed}), 0.0)
+    gear = fp.gear_surface.patch(x[2], x[3])
+    cone = _cone_coordinates(geometry.gear_section, gear.r)[0]
+    section = geometry.gear_section
+    if not section.inner_cone_distance <= cone <= section.outer_cone_distance:
+        raise NoSurfaceSolutionError(
+            f"{table}: the pinion flank touches the gear at cone distance {cone * 1e3:.3f} mm, "
+            f"off the gear face ({section.inner_cone_distance * 1e3:.3f} to "
+            f"{section.outer_cone_distance * 1e3:.3f} mm); allowed: settings whose contact "
+            "lies on the face near the mean point"
+        )
+    psi = placed.pinion_surface.evaluate(x[0], x[1], fp.pinion_mean_parameters[2]).psi
+    return dataclasses.replace(
+        placed,
+        mean_point=c["point"],
+        mean_normal=c["gear_patch"].n,
+        gear_mean_parameters=(float(x[2]), float(x[3])),
+        pinion_mean_parameters=(float(x[0]), float(x[1]), float(psi)),
+    )
 
 
 def rot_z_vec(angle: float) -> np.ndarray:

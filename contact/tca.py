@@ -473,10 +473,6 @@ def unloaded_tca(
         geo.gearset.synthesis.elastic_approach if elastic_approach is None else elastic_approach
     )
     if start is None:
-        if fp.pinion_mean_parameters is None:
-            raise TCAError(
-                f"{flank} flank: user-given pinion settings have no known mean point; pass start"
-            )
         start = fp.pinion_mean_parameters[:2]
     u2, v2 = fp.gear_mean_parameters
     surface = pinion_surface or fp.pinion_surface
@@ -862,10 +858,6 @@ def _solve_section(geometry: HypoidGeometry, member: str, flank: str, rho, z):
         surface, start = fp.gear_surface, fp.gear_mean_parameters
         blade_start = fillet_range(fp.gear_settings)[0]
     else:
-        if fp.pinion_mean_parameters is None:
-            raise FlankGeometryError(
-                f"pinion {flank} flank: user-given pinion settings have no known mean point"
-            )
         surface, start = fp.pinion_surface, fp.pinion_mean_parameters
         blade_start = surface.blade_start
 

@@ -155,10 +155,7 @@ def test_gear_formate_settings_follow_the_blank(geo):
 
 
 def test_user_given_settings_are_read_in_si(tmp_path):
-    text = (
-        load_gearset("iso23509_f3_13x42").source_file
-        and open(load_gearset("iso23509_f3_13x42").source_file).read()
-    )
+    text = open(load_gearset("iso23509_f3_13x42").source_file).read()
     text += """
 [machine.pinion.drive]
 radial_setting_mm = 43.0
@@ -180,9 +177,8 @@ modified_roll_c = 0.056
     assert s.radial_setting == pytest.approx(0.043)
     assert s.cradle_angle == pytest.approx(math.radians(-59.4))
     assert s.ratio_of_roll == 2.49 and s.modified_roll_c == 0.056
-    geo = build_geometry(gs, check=False)
-    assert geo.drive.pinion_settings == s
-    assert geo.drive.pinion_mean_parameters is None
+    assert s.edge_radius == 0.0 and s.tilt == 0.0  # defaults of keys not given
+    assert gs.pinion_machine_coast is None and gs.gear_machine_drive is None
 
 
 def test_unknown_setting_key_suggests_the_closest(tmp_path):
