@@ -59,19 +59,24 @@ References
 
 from __future__ import annotations
 
+import json
 import math
+import tomllib
 from dataclasses import dataclass
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
 from contact.errors import SpecError, unknown_name_error
+from contact.units import UNITS, to_si
 
 __all__ = [
     "AxleStiffnessModel",
     "BeamSection",
     "Bearing",
     "BearingStiffness",
+    "CentreDeflections",
     "DEFAULT_AXLES",
     "Deflection",
     "DeflectionInputError",
@@ -81,6 +86,7 @@ __all__ = [
     "MemberDeflection",
     "MemberSupport",
     "STEEL_YOUNG_MODULUS",
+    "axle_toml",
     "circular_section",
     "default_axle",
     "deflection_vs_torque",
@@ -88,6 +94,7 @@ __all__ = [
     "mesh_force",
     "misalignments",
     "palmgren_roller_stiffness",
+    "read_axle_file",
     "series_stiffness",
     "tapered_roller_bearing_stiffness",
 ]
@@ -811,6 +818,22 @@ class AxleStiffnessModel:
         )
 
 
+class CentreDeflections(NamedTuple):
+    """Displacements and rotations of the member centres over torque (gear-set frame).
+
+    The centre of a member is the point of its axis in its mean-point section
+    (:attr:`MeanPoint.pinion_centre`, :attr:`MeanPoint.gear_centre`); rows are
+    torques, columns the ``x, y, z`` components. The rotation has no spin
+    component (the rotation of a member about its own axis is the torque's, not
+    a deflection).
+    """
+
+    pinion_displacement: np.ndarray  #: (n, 3) [m]
+    pinion_rotation: np.ndarray  #: (n, 3) [rad]
+    gear_displacement: np.ndarray  #: (n, 3) [m]
+    gear_rotation: np.ndarray  #: (n, 3) [rad]
+
+
 @dataclass(frozen=True)
 class DeflectionTable:
     """Misalignments of an axle over pinion torque for one flank.
@@ -822,6 +845,9 @@ class DeflectionTable:
     torque : numpy.ndarray [N·m]
     delta_p, delta_w, delta_y : numpy.ndarray [m]
     delta_sigma : numpy.ndarray [rad]
+    centres : CentreDeflections or None
+        Displacements and rotations of the pinion and gear centres; None for
+        a table of misalignments alone (e.g. typed in from a paper).
     """
 
     axle: str
@@ -831,6 +857,52 @@ class DeflectionTable:
     delta_w: np.ndarray
     delta_y: np.ndarray
     delta_sigma: np.ndarray
+    centres: CentreDeflections | None = None
+
+    @classmethod
+    def from_deflections(cls, axle: str, deflections) -> DeflectionTable:
+        """Collect solved deflections of one flank, in increasing torque.
+
+        Parameters
+        ----------
+        axle : str
+            Name recorded with the table.
+        deflections : sequence of Deflection
+            One flank (at least one deflection).
+
+        Returns
+        -------
+        DeflectionTable
+            With the misalignments and the centre deflections of every row.
+        """
+        deflections = list(deflections)
+        if not deflections:
+            raise DeflectionInputError("DeflectionTable.from_deflections: no deflections given")
+        flanks = {d.flank for d in deflections}
+        if len(flanks) != 1:
+            raise DeflectionInputError(
+                f"DeflectionTable.from_deflections: deflections of the flanks {sorted(flanks)}; "
+                "allowed: one flank per table"
+            )
+
+        def stack(values):
+            return np.array([np.asarray(v, dtype=float) for v in values])
+
+        return cls(
+            axle=axle,
+            flank=flanks.pop(),
+            torque=stack(d.pinion_torque for d in deflections),
+            **{
+                key: stack(d.misalignments[key] for d in deflections)
+                for key in ("delta_p", "delta_w", "delta_y", "delta_sigma")
+            },
+            centres=CentreDeflections(
+                pinion_displacement=stack(d.pinion.displacement for d in deflections),
+                pinion_rotation=stack(d.pinion.rotation for d in deflections),
+                gear_displacement=stack(d.gear.displacement for d in deflections),
+                gear_rotation=stack(d.gear.rotation for d in deflections),
+            ),
+        )
 
     @property
     def delta_g(self) -> np.ndarray:
@@ -843,8 +915,13 @@ class DeflectionTable:
         return self.delta_y
 
     def to_dict(self) -> dict:
-        """JSON-ready values with the unit in each key (µm, µrad)."""
-        return {
+        """JSON-ready values with the unit in each key (µm, µrad).
+
+        The centre deflections, when present, are one ``[x, y, z]`` row per torque
+        (``pinion_centre_displacement_um``, ``pinion_centre_rotation_urad``, and the
+        same for the gear).
+        """
+        out = {
             "axle": self.axle,
             "flank": self.flank,
             "pinion_torque_Nm": self.torque.tolist(),
@@ -853,10 +930,17 @@ class DeflectionTable:
             "delta_y_um": (self.delta_y * 1e6).tolist(),
             "delta_sigma_urad": (self.delta_sigma * 1e6).tolist(),
         }
+        if self.centres is not None:
+            for member in ("pinion", "gear"):
+                displacement = getattr(self.centres, f"{member}_displacement")
+                rotation = getattr(self.centres, f"{member}_rotation")
+                out[f"{member}_centre_displacement_um"] = (displacement * 1e6).tolist()
+                out[f"{member}_centre_rotation_urad"] = (rotation * 1e6).tolist()
+        return out
 
 
 def deflection_vs_torque(model: AxleStiffnessModel, torques, flank: str = "drive"):
-    """Misalignments over a list of pinion torques (forward: drive, reverse: coast).
+    """Misalignments and centre deflections over pinion torque (forward: drive, reverse: coast).
 
     Parameters
     ----------
@@ -870,12 +954,7 @@ def deflection_vs_torque(model: AxleStiffnessModel, torques, flank: str = "drive
     DeflectionTable
     """
     torques = np.atleast_1d(np.asarray(torques, dtype=float))
-    rows = [model.solve(t, flank).misalignments for t in torques]
-    columns = {
-        key: np.array([row[key] for row in rows])
-        for key in ("delta_p", "delta_w", "delta_y", "delta_sigma")
-    }
-    return DeflectionTable(axle=model.name, flank=flank, torque=torques, **columns)
+    return DeflectionTable.from_deflections(model.name, (model.solve(t, flank) for t in torques))
 
 
 # --------------------------------------------------------------------------- default axles
@@ -1021,3 +1100,224 @@ def default_axle(name: str) -> AxleStiffnessModel:
     if name not in DEFAULT_AXLES:
         raise unknown_name_error("axle", name, DEFAULT_AXLES)
     return DEFAULT_AXLES[name]()
+
+
+# --------------------------------------------------------------------------- axle files
+
+#: Allowed range of each check of an axle-file value, in the file's units.
+_ALLOWED = {
+    "count": "an integer >= 1",
+    "positive": "a finite number > 0",
+    "non_negative": "a finite number >= 0",
+    "acute_deg": "a number with 0 <= value < 90",
+    "finite": "a finite number",
+    "stiffness": "a number > 0 (inf for a rigid part)",
+    "direction": "one of -1, 0, 1",
+    "text": "a string",
+}
+#: Axle-file keys per table: key -> (field, unit or None for SI/dimensionless, check).
+_MEAN_POINT_KEYS = {
+    "pinion_teeth": ("pinion_teeth", None, "count"),
+    "gear_teeth": ("gear_teeth", None, "count"),
+    "pinion_mean_radius_mm": ("pinion_mean_radius", "mm", "positive"),
+    "gear_mean_radius_mm": ("gear_mean_radius", "mm", "positive"),
+    "offset_mm": ("offset", "mm", "non_negative"),
+    "pinion_pitch_angle_deg": ("pinion_pitch_angle", "deg", "acute_deg"),
+    "pinion_spiral_angle_deg": ("pinion_spiral_angle", "deg", "acute_deg"),
+    "drive_pressure_angle_deg": ("drive_pressure_angle", "deg", "acute_deg"),
+    "coast_pressure_angle_deg": ("coast_pressure_angle", "deg", "acute_deg"),
+}
+_SHAFT_KEYS = {
+    "axial_rigidity_N": ("axial_rigidity", None, "positive"),
+    "bending_rigidity_N_m2": ("bending_rigidity", None, "positive"),
+}
+_BEARING_KEYS = {
+    "name": ("name", None, "text"),
+    "position_mm": ("position", "mm", "finite"),
+    "radial_stiffness_N_per_um": ("radial_stiffness", "N_per_um", "stiffness"),
+    "axial_stiffness_N_per_um": ("axial_stiffness", "N_per_um", "stiffness"),
+    "housing_radial_stiffness_N_per_um": ("housing_radial_stiffness", "N_per_um", "stiffness"),
+    "housing_axial_stiffness_N_per_um": ("housing_axial_stiffness", "N_per_um", "stiffness"),
+    "thrust_direction": ("thrust_direction", None, "direction"),
+}
+#: Bearing keys that may be left out (rigid housing seat, thrust both ways).
+_OPTIONAL_BEARING_KEYS = (
+    "housing_radial_stiffness_N_per_um",
+    "housing_axial_stiffness_N_per_um",
+    "thrust_direction",
+)
+_TOP_KEYS = ("name", "source", "mean_point", "pinion", "gear")
+
+
+def _passes(check: str, value) -> bool:
+    if check == "text":
+        return isinstance(value, str)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    if check == "count":
+        return isinstance(value, int) and value >= 1
+    if check == "direction":
+        return isinstance(value, int) and value in (-1, 0, 1)
+    if check == "stiffness":
+        return value > 0.0
+    if not math.isfinite(value):
+        return False
+    return {
+        "positive": value > 0.0,
+        "non_negative": value >= 0.0,
+        "acute_deg": 0.0 <= value < 90.0,
+        "finite": True,
+    }[check]
+
+
+def _read_table(table, keys: dict, where: str, optional=()) -> dict:
+    """Checked SI fields of one axle-file table (``where`` names file and table)."""
+    if not isinstance(table, dict):
+        raise DeflectionInputError(f"{where}: expected a table, got {table!r}")
+    for key in table:
+        if key not in keys:
+            raise unknown_name_error("key", key, keys, where=where)
+    missing = [key for key in keys if key not in table and key not in optional]
+    if missing:
+        raise DeflectionInputError(f"{where}: missing key(s) {', '.join(missing)}")
+    fields = {}
+    for key, value in table.items():
+        field, unit, check = keys[key]
+        if not _passes(check, value):
+            raise DeflectionInputError(f"{where}: {key} = {value!r}; allowed: {_ALLOWED[check]}")
+        fields[field] = value if unit is None else to_si(value, unit, UNITS[unit][0])
+    return fields
+
+
+def _build(cls, fields: dict, where: str):
+    """``cls(**fields)`` with the file and table prefixed to a construction error."""
+    try:
+        return cls(**fields)
+    except DeflectionInputError as err:
+        raise DeflectionInputError(f"{where}: {err}") from err
+
+
+def _read_member(table, role: str, file: Path) -> MemberSupport:
+    where = f"{file}: [{role}]"
+    if not isinstance(table, dict):
+        raise DeflectionInputError(f"{where}: expected a table, got {table!r}")
+    bearings = table.get("bearings")
+    if not isinstance(bearings, list) or not all(isinstance(b, dict) for b in bearings):
+        raise DeflectionInputError(
+            f"{where}: bearings = {bearings!r}; allowed: an array of tables "
+            f"[[{role}.bearings]], at least 2"
+        )
+    shaft = {key: value for key, value in table.items() if key != "bearings"}
+    supports = []
+    for i, bearing in enumerate(bearings, start=1):
+        at = f"{file}: [[{role}.bearings]] #{i}"
+        fields = _read_table(bearing, _BEARING_KEYS, at, _OPTIONAL_BEARING_KEYS)
+        supports.append(_build(Bearing, fields, at))
+    section = BeamSection(**_read_table(shaft, _SHAFT_KEYS, where))
+    return _build(MemberSupport, {"bearings": tuple(supports), "section": section}, where)
+
+
+def read_axle_file(path) -> AxleStiffnessModel:
+    """Load an axle stiffness model from a TOML file (the format of :func:`axle_toml`).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Axle file: optional ``name`` (default: the file stem) and ``source``,
+        a ``[mean_point]`` table, and ``[pinion]`` and ``[gear]`` tables with the
+        shaft rigidities and an array ``[[pinion.bearings]]`` of at least two
+        bearings each; engineering units in the key names (mm, deg, N/µm).
+
+    Returns
+    -------
+    AxleStiffnessModel
+
+    Raises
+    ------
+    DeflectionInputError
+        Naming the file, the table, the key, the value and the allowed range;
+        unknown keys list the known ones and the closest.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise DeflectionInputError(f"axle file {str(path)!r}: no such file")
+    try:
+        data = tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as err:
+        raise DeflectionInputError(f"{path}: not a valid TOML file ({err})") from err
+    for key in data:
+        if key not in _TOP_KEYS:
+            raise unknown_name_error("key", key, _TOP_KEYS, where=str(path))
+    for key in ("name", "source"):
+        if key in data and not isinstance(data[key], str):
+            raise DeflectionInputError(f"{path}: {key} = {data[key]!r}; allowed: a string")
+    missing = [key for key in ("mean_point", "pinion", "gear") if key not in data]
+    if missing:
+        raise DeflectionInputError(
+            f"{path}: missing table(s) {', '.join(f'[{k}]' for k in missing)}"
+        )
+    where = f"{path}: [mean_point]"
+    mean_point = _build(MeanPoint, _read_table(data["mean_point"], _MEAN_POINT_KEYS, where), where)
+    return AxleStiffnessModel(
+        name=data.get("name", path.stem),
+        source=data.get("source", f"axle file {path}"),
+        mean_point=mean_point,
+        pinion=_read_member(data["pinion"], "pinion", path),
+        gear=_read_member(data["gear"], "gear", path),
+    )
+
+
+def _toml_value(value) -> str:
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, int):
+        return str(value)
+    return "inf" if value == math.inf else repr(float(value))
+
+
+def _toml_lines(obj, keys: dict) -> list[str]:
+    lines = []
+    for key, (field, unit, _) in keys.items():
+        value = getattr(obj, field)
+        if unit is not None:
+            value = value / UNITS[unit][1]
+        lines.append(f"{key} = {_toml_value(value)}")
+    return lines
+
+
+def axle_toml(model: AxleStiffnessModel) -> str:
+    """An axle stiffness model as the TOML text that :func:`read_axle_file` reads back.
+
+    Parameters
+    ----------
+    model : AxleStiffnessModel
+
+    Returns
+    -------
+    str
+        Commented TOML: the gear-set frame, the meaning of each table, the
+        values in the units of the key names.
+    """
+    lines = [
+        "# Axle stiffness model of contact.deflection (K·delta = F, seed 000), read by",
+        "# `drivetrain deflection FILE` and contact.deflection.read_axle_file.",
+        "# Gear-set frame: x along the pinion axis towards the pinion shaft end, y along the",
+        "# gear axis towards the ring gear's back, z = x × y; the pinion axis is the line",
+        "# (s, 0, -offset) (left-hand pinion). Bearing positions are load centres along the",
+        "# member axis (pinion +x, gear +y) from the member's mean-point section.",
+        "# Stiffnesses in N/um (1 N/um = 1e6 N/m); inf is a rigid part. thrust_direction:",
+        "# +1 the bearing takes the thrust pushing the member along +axis, -1 along -axis,",
+        "# 0 both (preloaded). Shaft: E·A [N] and E·I [N m²] between the nodes",
+        "# (E·pi(D²-d²)/4 and E·pi(D⁴-d⁴)/64 for a circular shaft).",
+        f"name = {_toml_value(model.name)}",
+        f"source = {_toml_value(model.source)}",
+        "",
+        "[mean_point]",
+        *_toml_lines(model.mean_point, _MEAN_POINT_KEYS),
+    ]
+    for role in ("pinion", "gear"):
+        member = getattr(model, role)
+        lines += ["", f"[{role}]", *_toml_lines(member.section, _SHAFT_KEYS)]
+        for bearing in member.bearings:
+            lines += ["", f"[[{role}.bearings]]", *_toml_lines(bearing, _BEARING_KEYS)]
+    return "\n".join(lines) + "\n"

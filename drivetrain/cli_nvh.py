@@ -102,8 +102,168 @@ def _campbell_orders(scenario, pinion_teeth: int) -> dict[str, float]:
     return orders
 
 
+def _loaded_flank(table, torque: float) -> str:
+    """Flank loaded by ``--torque`` (drive >= 0), checked against the table's torque range."""
+    flank = "drive" if torque >= 0.0 else "coast"
+    low, high = table.torque_range(flank)
+    if not low <= abs(torque) <= high:
+        raise CliInputError(
+            f"--torque {torque:g} N·m: the {flank}-flank mesh table covers [{low:g}, {high:g}] N·m"
+        )
+    return flank
+
+
+def _driveline_gear_modes(chain, gear: int, ratio: float) -> dict:
+    """modes.json entry of one gear of the linearised driveline (a ``TorsionalChain``)."""
+    import numpy as np
+
+    from drivetrain.modes import modal_damping_ratios, modes
+    from drivetrain.sweep import mesh_energy_fractions
+
+    system = chain.system()
+    result = modes(system)
+    energy = {
+        name: mesh_energy_fractions(result, b, k)
+        for name, b, k in zip(chain.springs, chain.twist_vectors, chain.stiffnesses, strict=True)
+    }
+    shares = np.array(list(energy.values()))
+    damping = modal_damping_ratios(system, result)
+    return {
+        "gear": gear,
+        "gearbox_ratio": ratio,
+        "frequencies_Hz": result.frequencies.tolist(),
+        "rigid_body": result.rigid_body.tolist(),
+        "shuffle_frequency_Hz": float(result.elastic_frequencies[0]),
+        "modal_damping_ratio": [
+            None if r else float(z) for r, z in zip(result.rigid_body, damping, strict=True)
+        ],
+        "mesh_energy_fraction": energy["mesh"].tolist(),
+        "strain_energy_fraction": {name: e.tolist() for name, e in energy.items()},
+        "dominant_spring": [
+            None if r else chain.springs[i]
+            for r, i in zip(result.rigid_body, np.argmax(shares, axis=0), strict=True)
+        ],
+        "mode_shapes": result.shapes.T.tolist(),
+    }
+
+
+def _driveline_modes(args, scenario) -> int:
+    """``drivetrain modes --model driveline``: modes and Campbell diagram per gear."""
+    import numpy as np
+    from matplotlib.figure import Figure
+
+    from drivetrain.driveline import driveline_parameters
+    from drivetrain.modes import (
+        campbell,
+        driveline_chain,
+        engine_orders,
+        mesh_orders,
+        plot_campbell,
+    )
+    from drivetrain.simulation import load_mesh_table
+    from scenarios.units import radps_to_rpm
+
+    if scenario.model.KIND != "driveline":
+        from scenarios import list_scenarios, load_scenario
+
+        built_in = [n for n in list_scenarios() if load_scenario(n).model.KIND == "driveline"]
+        raise CliInputError(
+            f"--model driveline: scenario {scenario.name!r} has [model] kind = "
+            f"{scenario.model.KIND!r}; the driveline needs a scenario with [model] kind = "
+            f'"driveline" (built-in: {", ".join(built_in)})'
+        )
+    table = load_mesh_table(scenario)
+    torque = args.torque
+    flank = _loaded_flank(table, torque)
+    stiffness = float(np.mean(table.angle_slice(abs(torque), flank).stiffness))
+    params = driveline_parameters(scenario, table)
+    engine = scenario.engine
+    gears, crossings, panels = [], [], []
+    for gear, ratio in enumerate(params.gear_ratios, start=1):
+        chain = driveline_chain(params, gear, stiffness)
+        entry = _driveline_gear_modes(chain, gear, ratio)
+        orders = mesh_orders(table.pinion_teeth) | engine_orders(ratio, engine.ripple.orders)
+        entry["campbell_orders"] = orders
+        elastic = ~np.array(entry["rigid_body"])
+        data = campbell(
+            np.array(entry["frequencies_Hz"])[elastic],
+            (engine.idle_speed / ratio, engine.max_speed / ratio),
+            orders,
+        )
+        elastic_mesh = np.array(entry["mesh_energy_fraction"])[elastic]
+        crossings += [
+            {
+                "gear": gear,
+                "order": c["order"],
+                "mode": c["mode"],
+                "pinion_speed_rpm": float(radps_to_rpm(c["speed_rad_s"])),
+                "engine_speed_rpm": float(radps_to_rpm(c["speed_rad_s"] * ratio)),
+                "frequency_Hz": c["frequency_Hz"],
+                "mesh_energy_fraction": float(elastic_mesh[c["mode"]]),
+            }
+            for c in sorted(data.crossings, key=lambda c: c["speed_rad_s"])
+        ]
+        gears.append(entry)
+        panels.append(data)
+    summary = {
+        "scenario": scenario.name,
+        "model": "driveline",
+        "scenario_model": scenario.model.KIND,
+        "linearisation": (
+            "clutch stuck, gear engaged, mesh in contact at its mean stiffness without "
+            "backlash, tyre carcass spring C_x r_w^2/sigma (its slip damper in series left "
+            "out), gearbox efficiency 1; modal damping ratios from the diagonal of phi^T C phi"
+        ),
+        "pinion_torque_Nm": torque,
+        "flank": flank,
+        "mesh_stiffness_N_per_m": stiffness,
+        "coordinates": list(chain.coordinates),
+        "springs": list(chain.springs),
+        "mode_shapes_normalisation": MODE_SHAPE_NORMALISATION,
+        "campbell_engine_speed_range_rpm": [
+            float(radps_to_rpm(engine.idle_speed)),
+            float(radps_to_rpm(engine.max_speed)),
+        ],
+        "gears": gears,
+        "crossings": crossings,
+    }
+    out = _out(args)
+    json_path = out / "modes.json"
+    json_path.write_text(json.dumps(summary, indent=2) + "\n")
+    figure = Figure(figsize=(8.0, 2.8 * len(gears)), layout="constrained")
+    axes = figure.subplots(len(gears), 1, squeeze=False)[:, 0]
+    for ax, data, entry in zip(axes, panels, gears, strict=True):
+        plot_campbell(data, ax=ax)
+        ax.set_yscale("log")
+        ax.legend(loc="lower right", fontsize="x-small", ncols=3)
+        ax.set_title(f"gear {entry['gear']} (ratio {entry['gearbox_ratio']:g})", fontsize="medium")
+    figure.suptitle(f"{scenario.name}: driveline model, mesh at {torque:g} N·m")
+    png_path = out / "campbell.png"
+    figure.savefig(png_path, dpi=120)
+    print(
+        f"driveline model of {scenario.name} at {torque:g} N·m, natural frequencies [Hz] "
+        "(the spring with the largest strain energy):"
+    )
+    for entry in gears:
+        listed = ", ".join(
+            f"{f:.1f} ({spring})"
+            for f, spring in zip(entry["frequencies_Hz"], entry["dominant_spring"], strict=True)
+            if spring is not None
+        )
+        print(
+            f"  gear {entry['gear']} (ratio {entry['gearbox_ratio']:g}): shuffle "
+            f"{entry['shuffle_frequency_Hz']:.2f}; {listed}"
+        )
+    print(f"wrote {json_path} and {png_path}")
+    return 0
+
+
 def cmd_modes(args: argparse.Namespace) -> int:
-    """``drivetrain modes``: natural frequencies, mode shapes and a Campbell diagram."""
+    """``drivetrain modes``: natural frequencies, mode shapes and a Campbell diagram.
+
+    The model is ``--model``, by default the scenario's own (a driveline
+    scenario gets the driveline, in every gear).
+    """
     from matplotlib.figure import Figure
 
     from drivetrain.modes import campbell, modes, plot_campbell
@@ -111,14 +271,12 @@ def cmd_modes(args: argparse.Namespace) -> int:
     from scenarios.units import radps_to_rpm
 
     scenario = _scenario(args)
-    record = model_record(scenario, args.model)
+    model = args.model or scenario.model.KIND
+    if model == "driveline":
+        return _driveline_modes(args, scenario)
+    record = model_record(scenario, model)
     torque = args.torque
-    flank = "drive" if torque >= 0.0 else "coast"
-    low, high = record.table().torque_range(flank)
-    if not low <= abs(torque) <= high:
-        raise CliInputError(
-            f"--torque {torque:g} N·m: the {flank}-flank mesh table covers [{low:g}, {high:g}] N·m"
-        )
+    flank = _loaded_flank(record.table(), torque)
     system, mesh_vector, stiffness = linear_system(record, torque)
     result = modes(system)
     speed_max = scenario.engine.max_speed / min(scenario.gearbox.ratios)
@@ -127,7 +285,8 @@ def cmd_modes(args: argparse.Namespace) -> int:
     out = _out(args)
     summary = {
         "scenario": scenario.name,
-        "model": args.model,
+        "model": model,
+        "scenario_model": scenario.model.KIND,
         "pinion_torque_Nm": torque,
         "flank": flank,
         "mesh_stiffness_N_per_m": stiffness,
@@ -154,13 +313,16 @@ def cmd_modes(args: argparse.Namespace) -> int:
     json_path.write_text(json.dumps(summary, indent=2) + "\n")
     ax = Figure(figsize=(8.0, 5.0), layout="constrained").subplots()
     plot_campbell(campbell(result.elastic_frequencies, (0.0, speed_max), orders), ax=ax)
-    ax.set_title(f"{scenario.name}: {args.model} model at {torque:g} N·m")
+    ax.set_title(f"{scenario.name}: {model} model at {torque:g} N·m")
     png_path = out / "campbell.png"
     ax.figure.savefig(png_path, dpi=120)
     elastic = ", ".join(f"{f:.1f}" for f in result.elastic_frequencies)
-    print(
-        f"{args.model} model of {scenario.name} at {torque:g} N·m: natural frequencies {elastic} Hz"
-    )
+    print(f"{model} model of {scenario.name} at {torque:g} N·m: natural frequencies {elastic} Hz")
+    if scenario.model.KIND != model:
+        print(
+            f"  (the scenario's [model] is {scenario.model.KIND}; --model {model} linearises "
+            "the pinion-gear pair alone)"
+        )
     print(f"wrote {json_path} and {png_path}")
     return 0
 
@@ -246,17 +408,20 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 # ---------------------------------------------------------------------------
 
 
-def _coupled_deflection(axle, gearset: str, torques) -> tuple[dict, object]:
+def _coupled_deflection(axle, torques) -> tuple[dict, object]:
     """Deflection tables of the deflection–LTCA iteration (both flanks) and their iterations."""
-    from contact.coupled_deflection import coupled_misalignment_table, deflection_table
+    from contact.coupled_deflection import coupled_misalignment_table
+    from contact.deflection import DeflectionTable
     from contact.gearsets import list_gearsets, load_gearset
     from contact.surfaces import build_geometry
     from contact.tables_builder import flank_model
 
+    gearset = axle.name
     if gearset not in list_gearsets():
         raise CliInputError(
             f"deflection --ltca: axle {gearset!r} has no gear-set preset of the same name for "
-            f"the loaded TCA; allowed: {', '.join(sorted(list_gearsets()))}"
+            f"the loaded TCA (an axle file names it in its `name`); allowed: "
+            f"{', '.join(sorted(list_gearsets()))}"
         )
     geometry = build_geometry(load_gearset(gearset))
     models = {flank: flank_model(geometry, flank) for flank in ("drive", "coast")}
@@ -264,24 +429,75 @@ def _coupled_deflection(axle, gearset: str, torques) -> tuple[dict, object]:
     out = {}
     for direction, flank in (("forward", "drive"), ("reverse", "coast")):
         runs = solutions[flank]
+        deflections = [r.deflection for r in runs]
         out[direction] = {
-            **deflection_table(axle.name, runs).to_dict(),
+            **DeflectionTable.from_deflections(axle.name, deflections).to_dict(),
             "ltca_iterations": [r.iterations for r in runs],
         }
     return out, table
 
 
 def cmd_deflection(args: argparse.Namespace) -> int:
-    """``drivetrain deflection``: misalignments vs torque, forward and reverse."""
-    from contact.deflection import default_axle, deflection_vs_torque
+    """``drivetrain deflection``: misalignments and centre deflections vs torque, both ways."""
+    from contact.deflection import (
+        DEFAULT_AXLES,
+        axle_toml,
+        default_axle,
+        deflection_vs_torque,
+        read_axle_file,
+    )
+    from contact.errors import unknown_name_error
+    from contact.gearsets import list_gearsets
     from contact.misalignment import MisalignmentTable
 
-    axle = default_axle(args.gearset)
+    name = args.gearset
+    if name in DEFAULT_AXLES:
+        axle = default_axle(name)
+    elif name.endswith(".toml") or Path(name).exists():
+        axle = read_axle_file(name)
+    else:
+        built_in = ", ".join(sorted(DEFAULT_AXLES))
+        reason = (
+            f"gear set {name!r} has no built-in axle stiffness model (built-in axles: {built_in})"
+            if name in list_gearsets()
+            else str(unknown_name_error("axle", name, DEFAULT_AXLES))
+        )
+        raise CliInputError(
+            f"deflection: {reason}; for another axle give an axle TOML file: "
+            f"`drivetrain deflection {min(DEFAULT_AXLES)} --write-axle axle.toml` writes a "
+            "commented template (mean point of the gear set, shafts, bearings, housing seats) "
+            "to edit, then run `drivetrain deflection axle.toml`"
+        )
+    if args.write_axle:
+        path = Path(args.write_axle)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(axle_toml(axle))
+        print(f"wrote {path} (axle {axle.name!r}); edit it and run: drivetrain deflection {path}")
+        return 0
     torques = list(args.torques)
-    summary = {"axle": axle.name, "source": axle.source}
+    lowest = "> 0" if args.ltca else ">= 0"
+    for torque in torques:
+        if not math.isfinite(torque) or torque < 0.0 or (args.ltca and torque == 0.0):
+            raise CliInputError(
+                f"--torques {torque:g}: pinion torque magnitudes must be finite and {lowest} N·m "
+                "(the flank gives the direction: forward drive, reverse coast)"
+            )
+    if sorted(set(torques)) != torques:
+        raise CliInputError(
+            f"--torques {' '.join(f'{t:g}' for t in torques)}: give the torques in strictly "
+            "increasing order"
+        )
+    summary = {
+        "axle": axle.name,
+        "source": axle.source,
+        "frame": "gear-set frame of contact.deflection: x along the pinion axis towards its "
+        "shaft end, y along the gear axis towards the ring gear's back, z = x × y; the member "
+        "centres are the points of their axes in the mean-point sections, one [x, y, z] row "
+        "per torque; rotations without the spin about the member's own axis",
+    }
     if args.ltca:
         summary["mesh_load"] = "loaded TCA, iterated with the deflection to a converged force"
-        tables, table = _coupled_deflection(axle, args.gearset, torques)
+        tables, table = _coupled_deflection(axle, torques)
         summary.update(tables)
     else:
         summary["mesh_load"] = "blank-data mean point and normal"
@@ -320,7 +536,13 @@ def register(subparsers) -> None:
         "modes", help="natural frequencies and mode shapes (modes.json) and a Campbell diagram"
     )
     modes.add_argument("scenario", nargs="?", help=scenario_help)
-    modes.add_argument("--model", choices=SWEEP_MODELS, default="torsional")
+    modes.add_argument(
+        "--model",
+        choices=(*SWEEP_MODELS, "driveline"),
+        default=None,
+        help="model to linearise (default: the scenario's [model] kind; the driveline is "
+        "analysed in every gear)",
+    )
     modes.add_argument(
         "--torque",
         type=float,
@@ -386,7 +608,12 @@ def register(subparsers) -> None:
         "deflection",
         help="system deflection: misalignments per torque, forward and reverse (deflection.json)",
     )
-    deflection.add_argument("gearset", help="axle stiffness model, e.g. mohammadpour2014_13x36")
+    deflection.add_argument(
+        "gearset",
+        metavar="AXLE",
+        help="built-in axle stiffness model (mohammadpour2014_13x36, seed000_commercial_axle) "
+        "or an axle TOML file (template: --write-axle)",
+    )
     deflection.add_argument(
         "--torques",
         type=float,
@@ -399,6 +626,12 @@ def register(subparsers) -> None:
         action="store_true",
         help="take the mesh load from the loaded TCA of the preset, iterated with the "
         "deflection until the mesh force converges (else the blank-data mean point)",
+    )
+    deflection.add_argument(
+        "--write-axle",
+        metavar="FILE",
+        help="write the axle's stiffness model as a commented TOML file (a template for "
+        "another axle) and stop",
     )
     deflection.add_argument("--out", default="results", help="output folder (default: ./results)")
     deflection.set_defaults(func=cmd_deflection)

@@ -3,11 +3,12 @@
 The models are linearised about a loaded, in-contact state with the mesh at
 a given (mean) stiffness and without backlash: the 2-DOF torsional model, the
 8-DOF bending–torsional–axial model and a generic chain of rotational
-inertias and springs (shafts, gear stages) for a full driveline. Their
-undamped modes come from the generalised symmetric eigenproblem
-``K·φ = ω²·M·φ`` (:func:`scipy.linalg.eigh`); free rotations give exactly
-zero frequencies. The same frequencies from exudyn's own eigen-solver
-(:func:`exudyn_eigenfrequencies`) check the exudyn models.
+inertias and springs (shafts, gear stages), which in one gear with the clutch
+closed is the full driveline of :mod:`drivetrain.driveline`
+(:func:`driveline_chain`). Their undamped modes come from the generalised
+symmetric eigenproblem ``K·φ = ω²·M·φ`` (:func:`scipy.linalg.eigh`); free
+rotations give exactly zero frequencies. The same frequencies from exudyn's
+own eigen-solver (:func:`exudyn_eigenfrequencies`) check the exudyn models.
 
 A Campbell diagram plots the natural frequencies (constant in speed for these
 models) against the excitation orders ``f = order·ω_p/(2π)``: the mesh orders
@@ -18,6 +19,9 @@ References
 ----------
 .. [1] Seed 002 (8-DOF model, speed-sweep resonance peaks).
 .. [2] Seed 003 (torsional model, 2nd engine order, mesh frequency).
+.. [3] Géradin M, Rixen D (2015) Mechanical Vibrations: Theory and
+   Application to Structural Dynamics, 3rd ed., Wiley, ch. 2 (modal damping
+   of a lightly, non-proportionally damped system).
 """
 
 from __future__ import annotations
@@ -29,18 +33,22 @@ import numpy as np
 import scipy.linalg
 
 __all__ = [
+    "DRIVELINE_SPRINGS",
     "CampbellData",
     "LinearSystem",
     "ModalInputError",
     "Modes",
+    "TorsionalChain",
     "campbell",
     "chain_system",
+    "driveline_chain",
     "engine_orders",
     "exudyn_chain",
     "exudyn_eigenfrequencies",
     "exudyn_matrix_system",
     "lumped8_system",
     "mesh_orders",
+    "modal_damping_ratios",
     "modes",
     "plot_campbell",
     "torsional_system",
@@ -48,6 +56,8 @@ __all__ = [
 
 #: Eigenvalues below this fraction of the largest are rigid-body (zero) modes.
 RIGID_BODY_TOLERANCE = 1e-10
+#: Springs of :func:`driveline_chain`, from the engine to the vehicle.
+DRIVELINE_SPRINGS = ("clutch_damper", "propshaft", "mesh", "half_shafts", "tyre")
 
 
 class ModalInputError(ValueError):
@@ -56,7 +66,7 @@ class ModalInputError(ValueError):
 
 @dataclass(frozen=True, eq=False)
 class LinearSystem:
-    """Mass and stiffness matrices of a linearised model.
+    """Mass, stiffness and (optionally) damping matrices of a linearised model.
 
     Attributes
     ----------
@@ -64,15 +74,20 @@ class LinearSystem:
     stiffness : numpy.ndarray (n, n) [N/m, N·m/rad, N/rad]
     coordinates : tuple of str
         Coordinate names, in order.
+    damping : numpy.ndarray (n, n) or None [N·s/m, N·m·s/rad]
+        Viscous damping ``C`` of ``M·q'' + C·q' + K·q = 0``; None: not modelled.
     """
 
     mass: np.ndarray
     stiffness: np.ndarray
     coordinates: tuple[str, ...]
+    damping: np.ndarray | None = None
 
     def __post_init__(self):
         n = len(self.coordinates)
-        for name in ("mass", "stiffness"):
+        for name in ("mass", "stiffness", "damping"):
+            if getattr(self, name) is None:
+                continue
             matrix = np.asarray(getattr(self, name), dtype=float)
             if matrix.shape != (n, n) or not np.allclose(matrix, matrix.T, rtol=1e-12, atol=0.0):
                 raise ModalInputError(f"{name} must be a symmetric ({n}, {n}) matrix")
@@ -138,6 +153,35 @@ def modes(system: LinearSystem) -> Modes:
         rigid_body=rigid,
         coordinates=system.coordinates,
     )
+
+
+def modal_damping_ratios(system: LinearSystem, system_modes: Modes) -> np.ndarray:
+    """Damping ratio of each undamped mode from the diagonal of the modal damping [-].
+
+    Parameters
+    ----------
+    system : LinearSystem
+        With a ``damping`` matrix.
+    system_modes : Modes
+        Its mass-normalised modes (:func:`modes`).
+
+    Returns
+    -------
+    numpy.ndarray [-]
+        ``ζ_i = φ_iᵀ·C·φ_i/(2·ω_i)``; NaN for rigid-body modes.
+
+    Notes
+    -----
+    Exact for proportional damping; for light non-proportional damping the
+    off-diagonal modal terms shift the damped frequencies and ratios only to
+    second order (ch. 2 in [3]_).
+    """
+    if system.damping is None:
+        raise ModalInputError("the linear system has no damping matrix")
+    modal = np.einsum("ij,ik,kj->j", system_modes.shapes, system.damping, system_modes.shapes)
+    omega = 2.0 * math.pi * system_modes.frequencies
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(system_modes.rigid_body, np.nan, modal / (2.0 * omega))
 
 
 # ---------------------------------------------------------------------------
@@ -211,7 +255,16 @@ def lumped8_system(params, stiffness, flank: str = "drive", sample: int = 0) -> 
     )
 
 
-def chain_system(inertias, stiffnesses, ratios=None, names=None) -> LinearSystem:
+def _twist_vectors(ratios) -> np.ndarray:
+    """Rows ``b_i = e_i − r_i·e_{i+1}``: spring i twists by ``b_i·θ``."""
+    n = len(ratios) + 1
+    b = np.zeros((n - 1, n))
+    b[np.arange(n - 1), np.arange(n - 1)] = 1.0
+    b[np.arange(n - 1), np.arange(1, n)] = -np.asarray(ratios, dtype=float)
+    return b
+
+
+def chain_system(inertias, stiffnesses, ratios=None, names=None, dampings=None) -> LinearSystem:
     """A chain of rotational inertias joined by torsional springs.
 
     Parameters
@@ -226,12 +279,16 @@ def chain_system(inertias, stiffnesses, ratios=None, names=None) -> LinearSystem
         the input side); None is all 1.
     names : sequence of str or None
         Coordinate names (default ``theta_0 …``).
+    dampings : sequence of float or None [N·m·s/rad]
+        ``c_i`` of a dashpot parallel to spring i (each >= 0, referred like
+        ``k_i``); None: no damping matrix.
 
     Returns
     -------
     LinearSystem
-        ``M = diag(I)``, ``K = Σ k_i·b_i·b_iᵀ`` with ``b_i = e_i − r_i·e_{i+1}``;
-        one rigid-body mode (the chain is free at both ends).
+        ``M = diag(I)``, ``K = Σ k_i·b_i·b_iᵀ`` with ``b_i = e_i − r_i·e_{i+1}``
+        and ``C = Σ c_i·b_i·b_iᵀ``; one rigid-body mode (the chain is free at
+        both ends).
     """
     inertias = np.asarray(inertias, dtype=float)
     stiffnesses = np.asarray(stiffnesses, dtype=float)
@@ -245,15 +302,137 @@ def chain_system(inertias, stiffnesses, ratios=None, names=None) -> LinearSystem
     for label, values in (("inertias", inertias), ("stiffnesses", stiffnesses), ("ratios", ratios)):
         if not np.all(np.isfinite(values) & (values > 0.0)):
             raise ModalInputError(f"{label} = {values.tolist()}: each must be finite and > 0")
-    k = np.zeros((n, n))
-    for i, (spring, ratio) in enumerate(zip(stiffnesses, ratios, strict=True)):
-        b = np.zeros(n)
-        b[i], b[i + 1] = 1.0, -ratio
-        k += spring * np.outer(b, b)
+    b = _twist_vectors(ratios)
+    damping = None
+    if dampings is not None:
+        dampings = np.asarray(dampings, dtype=float)
+        if dampings.shape != (n - 1,) or not np.all(np.isfinite(dampings) & (dampings >= 0.0)):
+            raise ModalInputError(
+                f"dampings = {dampings.tolist()}: {n - 1} values, each finite and >= 0"
+            )
+        damping = b.T @ (dampings[:, None] * b)
     names = tuple(names) if names is not None else tuple(f"theta_{i}" for i in range(n))
     if len(names) != n:
         raise ModalInputError(f"{len(names)} names for {n} inertias")
-    return LinearSystem(mass=np.diag(inertias), stiffness=k, coordinates=names)
+    return LinearSystem(
+        mass=np.diag(inertias),
+        stiffness=b.T @ (stiffnesses[:, None] * b),
+        coordinates=names,
+        damping=damping,
+    )
+
+
+@dataclass(frozen=True)
+class TorsionalChain:
+    """A named chain of inertias and springs, the input of :func:`chain_system`.
+
+    Attributes
+    ----------
+    inertias : tuple of float [kg·m²]
+    stiffnesses, dampings : tuple of float [N·m/rad], [N·m·s/rad]
+        Referred to the input side of each spring's ratio.
+    ratios : tuple of float [-]
+        Spring i twists by ``θ_i − r_i·θ_{i+1}``.
+    coordinates : tuple of str
+        Names of the inertias' angles.
+    springs : tuple of str
+        Names of the springs.
+    """
+
+    inertias: tuple
+    stiffnesses: tuple
+    dampings: tuple
+    ratios: tuple
+    coordinates: tuple
+    springs: tuple
+
+    def system(self) -> LinearSystem:
+        """``M``, ``K`` and ``C`` of the chain (:func:`chain_system`)."""
+        return chain_system(
+            self.inertias, self.stiffnesses, self.ratios, self.coordinates, self.dampings
+        )
+
+    def exudyn(self):
+        """The same chain from exudyn's 1-D rotational items (:func:`exudyn_chain`)."""
+        return exudyn_chain(self.inertias, self.stiffnesses, self.ratios)
+
+    @property
+    def twist_vectors(self) -> np.ndarray:
+        """Row i is ``b_i`` with the twist of spring i ``= b_i·θ`` [rad/rad]."""
+        return _twist_vectors(self.ratios)
+
+
+def driveline_chain(params, gear: int, mesh_stiffness) -> TorsionalChain:
+    """The driveline of :mod:`drivetrain.driveline` linearised in one gear.
+
+    Parameters
+    ----------
+    params : drivetrain.driveline.DrivelineParameters
+    gear : int
+        Gear in use, ``1 … len(params.gear_ratios)``.
+    mesh_stiffness : float [N/m]
+        Mesh stiffness along the line of action (e.g. the mean of the loaded
+        flank's slice at the operating torque).
+
+    Returns
+    -------
+    TorsionalChain
+        Inertias of :data:`drivetrain.driveline.BODIES` (engine, disc, pinion,
+        gear, wheel, vehicle) joined by the springs of :data:`DRIVELINE_SPRINGS`.
+
+    Notes
+    -----
+    The force laws of :class:`drivetrain.driveline.DrivelineModel` with the
+    clutch stuck, the gear engaged and the mesh in contact, linearised:
+
+    - clutch damper ``k_c (θ_e − θ_d) + c_c (ω_e − ω_d)`` (a stuck slider);
+    - gearbox and propshaft ``k_ps (θ_d/i_g − θ_p) + c_ps (ω_d/i_g − ω_p)``:
+      ratio ``i_g``, stiffness ``k_ps/i_g²`` and damping ``c_ps/i_g²``
+      referred to the disc; gearbox efficiency 1 (its loss is not elastic);
+    - mesh ``k (λp θp − λg θg) + c (λp ωp − λg ωg)`` without backlash (seed
+      003 eqs. 3–5): ratio ``λg/λp``, ``k·λp²`` and ``c·λp²`` with
+      ``c = 2ζ·sqrt(k·m_eq)`` of the pinion–gear pair
+      (:func:`drivetrain.torsional.mesh_damping_coefficient`);
+    - both half-shafts ``k_hs (θ_g − θ_w) + c_hs (ω_g − ω_w)`` (open
+      differential in straight driving);
+    - the tyre carcass spring ``k_t = C_x r_w²/σ`` between wheel and vehicle.
+      Its slip damper ``C_x r_w²/|v|`` acts in series with it (relaxation,
+      Pacejka ch. 7); the undamped modes take the spring alone, the limit
+      ``σ·ω ≫ |v|`` (low vehicle speed), and ``C`` leaves the series damper out.
+
+    Road load and brakes are not elastic; the chain is free at both ends (one
+    rigid-body mode). The lowest elastic mode is the shuffle (surge) mode.
+    """
+    from drivetrain.driveline import BODIES
+    from drivetrain.torsional import mesh_damping_coefficient
+
+    ratios = params.gear_ratios
+    if int(gear) != gear or not 1 <= gear <= len(ratios):
+        raise ModalInputError(f"gear = {gear!r}: the gearbox has gears 1 … {len(ratios)}")
+    i_g = ratios[int(gear) - 1]
+    mesh = params.mesh
+    k = _positive_stiffness(mesh_stiffness)
+    c = float(mesh_damping_coefficient(mesh.damping_ratio, k, mesh.equivalent_mass))
+    return TorsionalChain(
+        inertias=params.inertias,
+        stiffnesses=(
+            params.clutch_stiffness,
+            params.propshaft_stiffness / i_g**2,
+            k * mesh.lambda_p**2,
+            params.halfshaft_stiffness,
+            params.tyre_stiffness,
+        ),
+        dampings=(
+            params.clutch_damping,
+            params.propshaft_damping / i_g**2,
+            c * mesh.lambda_p**2,
+            params.halfshaft_damping,
+            0.0,
+        ),
+        ratios=(1.0, i_g, mesh.lambda_g / mesh.lambda_p, 1.0, 1.0),
+        coordinates=tuple(f"{body}_angle" for body in BODIES),
+        springs=DRIVELINE_SPRINGS,
+    )
 
 
 # ---------------------------------------------------------------------------

@@ -154,3 +154,39 @@ def test_bad_inputs_raise_naming_the_value(models):
             coupled_deflection(axle, models["drive"], TORQUE, max_iterations=1)
     with pytest.raises(CoupledDeflectionError, match="strictly increasing"):
         coupled_misalignment_table(axle, models, [500.0, 200.0])
+
+
+def test_ltca_deflection_json_holds_the_converged_centre_deflections(
+    models, coupled, tmp_path, monkeypatch
+):
+    # `drivetrain deflection --ltca` on the coarse test models: the converged deflection of each
+    # flank with its member centres, and the centres give back its misalignments
+    import argparse
+    import json
+
+    import contact.tables_builder
+    from contact.deflection import misalignments
+    from drivetrain import cli_nvh
+
+    monkeypatch.setattr(contact.tables_builder, "flank_model", lambda _, flank: models[flank])
+    parser = argparse.ArgumentParser(prog="drivetrain")
+    cli_nvh.register(parser.add_subparsers(dest="command", required=True))
+    argv = ["deflection", GEARSET, "--ltca", "--torques", str(TORQUE), "--out", str(tmp_path)]
+    args = parser.parse_args(argv)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", EdgeContactWarning)
+        assert args.func(args) == 0
+    data = json.loads((tmp_path / "deflection.json").read_text())
+    for direction, flank in (("forward", "drive"), ("reverse", "coast")):
+        entry, solved = data[direction], coupled[flank].deflection
+        centres = [
+            np.array(entry[f"{m}_centre_{q}"][0]) * 1e-6
+            for m in ("pinion", "gear")
+            for q in ("displacement_um", "rotation_urad")
+        ]
+        assert centres[0] == pytest.approx(solved.pinion.displacement, rel=1e-9)
+        assert centres[3] == pytest.approx(solved.gear.rotation, rel=1e-9)
+        again = misalignments(*centres)
+        assert again["delta_p"] * 1e6 == pytest.approx(entry["delta_p_um"][0], rel=1e-12)
+        assert again["delta_sigma"] * 1e6 == pytest.approx(entry["delta_sigma_urad"][0], rel=1e-12)
+        assert entry["ltca_iterations"] == [coupled[flank].iterations]

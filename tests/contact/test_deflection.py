@@ -5,6 +5,8 @@ force components, the geometric meaning of seed 000's misalignment formulas,
 and the signs and forward/reverse asymmetry of seed 000 table 1.
 """
 
+import dataclasses
+import json
 import math
 
 import numpy as np
@@ -12,11 +14,13 @@ import pytest
 
 from contact.deflection import (
     DEFAULT_AXLES,
+    AxleStiffnessModel,
     BeamSection,
     Bearing,
     DeflectionInputError,
     MeanPoint,
     MemberSupport,
+    axle_toml,
     circular_section,
     default_axle,
     deflection_vs_torque,
@@ -24,9 +28,11 @@ from contact.deflection import (
     mesh_force,
     misalignments,
     palmgren_roller_stiffness,
+    read_axle_file,
     series_stiffness,
     tapered_roller_bearing_stiffness,
 )
+from contact.errors import SpecError
 from contact.meshtable import directional_rotation_radius
 from contact.tribology.axle import gear_forces
 from contact.tribology.kinematics import HypoidMeanPoint
@@ -205,8 +211,13 @@ def test_misalignments_have_seed000_table1_signs_and_grow_with_torque(name, flan
         assert values[0] == 0.0  # zero torque, zero misalignment
         assert np.all(np.sign(values[1:]) == sign)
         assert np.all(np.diff(np.abs(values)) > 0.0)
-    if flank == "drive":
-        assert np.all(table.delta_sigma[1:] > 0.0)  # table 1: ΔΣ > 0 forward
+    # ΔΣ: forward > 0 as table 1; reverse < 0, against table 1's positive column: the spiral
+    # thrust, which reverses with the flank, outweighs the separating force, which does not
+    # (test_shaft_angle_change_reverses_only_with_the_spiral_thrust, docs/validation.md)
+    sigma = table.delta_sigma
+    assert sigma[0] == 0.0
+    assert np.all(np.sign(sigma[1:]) == (1 if flank == "drive" else -1))
+    assert np.all(np.diff(np.abs(sigma)) > 0.0)
     assert table.delta_g is table.delta_w and table.delta_e is table.delta_y
 
 
@@ -234,3 +245,184 @@ def test_bad_inputs_name_the_key_and_range():
         default_axle("seed000_commercial")
     with pytest.raises(DeflectionInputError, match="inner_diameter"):
         circular_section(0.04, 0.05)
+
+
+@pytest.mark.parametrize("name", sorted(DEFAULT_AXLES))
+def test_shaft_angle_change_is_odd_and_additive_in_the_mesh_load(name):
+    # ΔΣ comes from the tilts, i.e. from bending and the radial bearing springs alone, which do
+    # not depend on which one-way thrust bearing is active: ΔΣ is linear in the load (F, M)
+    axle = default_axle(name)
+    drive, coast = (axle.solve(1000.0, flank) for flank in ("drive", "coast"))
+    mp = axle.mean_point
+
+    def sigma(force):
+        return axle.solve_load(force, np.cross(mp.point, force), 1.0).misalignments["delta_sigma"]
+
+    assert sigma(-drive.mesh_force) == pytest.approx(-sigma(drive.mesh_force), rel=1e-12)
+    both = drive.mesh_force + coast.mesh_force
+    assert sigma(both) == pytest.approx(sigma(drive.mesh_force) + sigma(coast.mesh_force), rel=1e-9)
+
+
+def _with_mean_point(axle: AxleStiffnessModel, **angles) -> AxleStiffnessModel:
+    return dataclasses.replace(axle, mean_point=dataclasses.replace(axle.mean_point, **angles))
+
+
+@pytest.mark.parametrize("name", sorted(DEFAULT_AXLES))
+def test_shaft_angle_change_reverses_only_with_the_spiral_thrust(name):
+    # The flank normal is ±cos α·q + sin α·e_n: the part along q (tangential and, through the
+    # spiral angle ψ, the thrust in the plane of the axes) reverses with the flank, the
+    # separating part sin α·e_n does not. ΔΣ sees only forces in the plane of the axes, so
+    # at α = 0 it reverses exactly with the load, at ψ = 0 it is the same forward and reverse.
+    axle = default_axle(name)
+    alpha = axle.mean_point.drive_pressure_angle
+
+    def forward_and_reverse(model):
+        return [model.solve(1000.0, f).misalignments["delta_sigma"] for f in ("drive", "coast")]
+
+    forward, reverse = forward_and_reverse(
+        _with_mean_point(axle, drive_pressure_angle=0.0, coast_pressure_angle=0.0)
+    )
+    assert reverse == pytest.approx(-forward, rel=1e-12)
+    forward, reverse = forward_and_reverse(
+        _with_mean_point(axle, pinion_spiral_angle=0.0, coast_pressure_angle=alpha)
+    )
+    assert reverse == pytest.approx(forward, rel=1e-12)
+    # with the axle's own angles the thrust part (the half difference) dominates the
+    # separating part (the half sum), so the reverse ΔΣ has the opposite sign
+    forward, reverse = forward_and_reverse(_with_mean_point(axle, coast_pressure_angle=alpha))
+    assert abs(forward - reverse) > abs(forward + reverse)
+    assert forward > 0.0 > reverse
+
+
+# --------------------------------------------------------------------------- axle files and CLI
+
+
+def run_cli(*argv) -> int:
+    import argparse
+
+    from drivetrain import cli_nvh
+
+    parser = argparse.ArgumentParser(prog="drivetrain")
+    cli_nvh.register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args([str(a) for a in argv])
+    return args.func(args)
+
+
+def test_deflection_json_centres_give_its_misalignments_and_the_axial_chain(tmp_path):
+    name = "mohammadpour2014_13x36"
+    torques = [200.0, 600.0]
+    assert run_cli("deflection", name, "--torques", *torques, "--out", tmp_path) == 0
+    data = json.loads((tmp_path / "deflection.json").read_text())
+    axle = default_axle(name)
+    head, tail = axle.pinion.bearings
+    for direction, flank in (("forward", "drive"), ("reverse", "coast")):
+        entry = data[direction]
+        centres = [
+            np.array(entry[f"{m}_centre_{q}"]) * 1e-6
+            for m in ("pinion", "gear")
+            for q in ("displacement_um", "rotation_urad")
+        ]
+        assert centres[0].shape == (len(torques), 3)
+        again = misalignments(*centres)
+        for key, unit in (("delta_p", "um"), ("delta_w", "um"), ("delta_y", "um")):
+            assert again[key] * 1e6 == pytest.approx(entry[f"{key}_{unit}"], rel=1e-12)
+        assert again["delta_sigma"] * 1e6 == pytest.approx(entry["delta_sigma_urad"], rel=1e-12)
+        # pinion thrust: forward (+x) into the head bearing, reverse (-x) into the tail one;
+        # the centre moves by the thrust through that bearing's axial spring and the shaft
+        fx = mesh_force(axle.mean_point, np.array(torques), flank)[:, 0]
+        carrying = head if flank == "drive" else tail
+        expected = fx * (
+            1 / carrying.axial + carrying.position / axle.pinion.section.axial_rigidity
+        )
+        assert centres[0][:, 0] == pytest.approx(expected, rel=1e-12)
+        assert np.all(centres[1][:, 0] == 0.0) and np.all(centres[3][:, 1] == 0.0)  # no spin
+
+
+@pytest.mark.parametrize("name", sorted(DEFAULT_AXLES))
+def test_written_axle_file_reads_back_the_same_model(name, tmp_path):
+    path = tmp_path / "axle.toml"
+    assert run_cli("deflection", name, "--write-axle", path) == 0
+    assert read_axle_file(path) == default_axle(name)
+
+
+def test_stiffnesses_from_the_axle_file_scale_the_misalignments(tmp_path):
+    # K·δ = F: every stiffness and rigidity of the file doubled halves every misalignment
+    axle = default_axle("mohammadpour2014_13x36")
+    lines = []
+    for line in axle_toml(axle).splitlines():
+        key, _, value = line.partition(" = ")
+        if key.endswith(("_N_per_um", "_rigidity_N", "_rigidity_N_m2")):
+            line = f"{key} = {2 * float(value)!r}"  # inf stays inf
+        lines.append(line)
+    path = tmp_path / "stiff.toml"
+    path.write_text("\n".join(lines))
+    stiff = read_axle_file(path)
+    for flank in ("drive", "coast"):
+        soft, hard = (a.solve(800.0, flank).misalignments for a in (axle, stiff))
+        for key in ("delta_p", "delta_w", "delta_y", "delta_sigma"):
+            assert hard[key] == pytest.approx(0.5 * soft[key], rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "match"),
+    [
+        (
+            "offset_mm =",
+            "ofset_mm =",
+            r"\[mean_point\]: unknown key 'ofset_mm'.*did you mean 'offset_mm'",
+        ),
+        (
+            "pinion_spiral_angle_deg = 45.989",
+            "pinion_spiral_angle_deg = 95.0",
+            r"\[mean_point\]: pinion_spiral_angle_deg = 95.0; allowed: .*0 <= value < 90",
+        ),
+        ("offset_mm = 24.0", "offset_mm = 80.0", r"axle.toml: \[mean_point\]: MeanPoint: offset"),
+        (
+            "housing_axial_stiffness_N_per_um = 400.0",
+            "housing_axial_stiffness_N_per_um = -1.0",
+            r"\[\[pinion.bearings\]\] #1: housing_axial_stiffness_N_per_um = -1.0; allowed: a "
+            r"number > 0 \(inf for a rigid part\)",
+        ),
+        ("thrust_direction = 1", "thrust_direction = 2", "thrust_direction = 2; allowed: one of"),
+        ("pinion_teeth = 13", "", r"\[mean_point\]: missing key\(s\) pinion_teeth"),
+        ("axial_rigidity_N =", "axial_rigidity_N = 'x' #", "axial_rigidity_N = 'x'; allowed"),
+    ],
+)
+def test_bad_axle_file_values_name_file_key_value_and_range(old, new, match, tmp_path):
+    text = axle_toml(default_axle("mohammadpour2014_13x36"))
+    assert old in text
+    path = tmp_path / "axle.toml"
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(SpecError, match=match):
+        read_axle_file(path)
+
+
+def test_axle_file_with_one_bearing_is_refused(tmp_path):
+    text = axle_toml(default_axle("mohammadpour2014_13x36"))
+    head, _, rest = text.partition("[[gear.bearings]]")
+    path = tmp_path / "axle.toml"
+    path.write_text(head + "[[gear.bearings]]" + rest.split("[[gear.bearings]]")[0])
+    with pytest.raises(
+        DeflectionInputError, match=r"axle.toml: \[gear\]: MemberSupport: 1 bearing"
+    ):
+        read_axle_file(path)
+
+
+@pytest.mark.parametrize(
+    ("argv", "match"),
+    [
+        (["seed002_8x41"], r"gear set 'seed002_8x41' has no built-in axle.*--write-axle"),
+        (["seed000_comercial"], "did you mean 'seed000_commercial_axle'"),
+        (["missing.toml"], "axle file 'missing.toml': no such file"),
+        (
+            ["mohammadpour2014_13x36", "--torques", "-100"],
+            r"^--torques -100: pinion torque magnitudes must be finite and >= 0 N·m",
+        ),
+        (["mohammadpour2014_13x36", "--torques", "nan"], r"^--torques nan: "),
+        (["mohammadpour2014_13x36", "--torques", "400", "200"], "strictly increasing"),
+        (["mohammadpour2014_13x36", "--ltca", "--torques", "0"], r"finite and > 0 N·m"),
+    ],
+)
+def test_deflection_cli_refuses_bad_axles_and_torques_by_name(argv, match, tmp_path):
+    with pytest.raises(ValueError, match=match):
+        run_cli("deflection", *argv, "--out", tmp_path)

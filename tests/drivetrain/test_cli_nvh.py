@@ -147,3 +147,50 @@ def test_parse_range_gives_count_points_from_start_to_stop_inclusive():
     assert points.size == 40 and points[0] == 1000.0 and points[-1] == 8000.0
     assert np.diff(points) == pytest.approx(np.full(39, 7000.0 / 39), rel=1e-12)
     assert cli_nvh.parse_range("-50:50.5:2", "--torque").tolist() == [-50.0, 50.5]
+
+
+def test_modes_of_a_driveline_scenario_are_the_driveline_modes_in_every_gear(tmp_path, capsys):
+    from drivetrain.driveline import driveline_parameters
+
+    assert run("modes", "nedc", "--out", tmp_path) == 0  # no --model: the scenario's driveline
+    printed = capsys.readouterr().out
+    assert printed.startswith("driveline model of nedc") and "shuffle" in printed
+    data = json.loads((tmp_path / "modes.json").read_text())
+    scenario = load_scenario("nedc")
+    params = driveline_parameters(scenario, load_default(scenario.gearset))
+    assert data["model"] == data["scenario_model"] == "driveline"
+    assert [g["gearbox_ratio"] for g in data["gears"]] == list(scenario.gearbox.ratios)
+    mass = np.diag(params.inertias)  # engine, disc, pinion, gear, wheel, vehicle
+    for entry in data["gears"]:
+        assert entry["rigid_body"] == [True] + [False] * 5
+        shapes = np.array(entry["mode_shapes"])
+        np.testing.assert_allclose(shapes @ mass @ shapes.T, np.eye(6), atol=1e-9)
+        # the springs share each elastic mode's strain energy: phi^T K phi = omega^2
+        shares = np.array(list(entry["strain_energy_fraction"].values())).sum(axis=0)
+        np.testing.assert_allclose(shares[1:], 1.0, rtol=1e-9)
+        assert entry["mesh_energy_fraction"][-1] > 0.9  # the top mode is the mesh mode
+        assert entry["dominant_spring"][-1] == "mesh"
+    shuffle = [g["shuffle_frequency_Hz"] for g in data["gears"]]
+    assert 2.0 <= shuffle[0] <= 4.0  # ~3 Hz in 1st gear (driveline.ANTI_JERK_DAMPING)
+    assert np.all(np.diff(shuffle) > 0.0)
+    low, high = data["campbell_engine_speed_range_rpm"]
+    assert data["crossings"]
+    for c in data["crossings"]:
+        entry = data["gears"][c["gear"] - 1]
+        order = entry["campbell_orders"][c["order"]]
+        assert order * c["pinion_speed_rpm"] / 60 == pytest.approx(c["frequency_Hz"], rel=1e-12)
+        ratio = entry["gearbox_ratio"]
+        assert c["engine_speed_rpm"] == pytest.approx(c["pinion_speed_rpm"] * ratio, rel=1e-12)
+        assert low <= c["engine_speed_rpm"] <= high
+    # the mesh mode (~1.7 kHz) meets the 3x mesh order inside the range of the upper gears
+    assert any(c["order"] == "3x mesh" and c["frequency_Hz"] > 1000 for c in data["crossings"])
+    assert (tmp_path / "campbell.png").stat().st_size > 0
+
+
+def test_modes_names_the_model_when_it_differs_from_the_scenarios(tmp_path, capsys):
+    assert run("modes", "nedc", "--model", "torsional", "--out", tmp_path) == 0
+    assert "the scenario's [model] is driveline" in capsys.readouterr().out
+    data = json.loads((tmp_path / "modes.json").read_text())
+    assert (data["model"], data["scenario_model"]) == ("torsional", "driveline")
+    with pytest.raises(ValueError, match=r"kind = 'torsional'.*built-in: .*nedc"):
+        run("modes", SCENARIO, "--model", "driveline", "--out", tmp_path)

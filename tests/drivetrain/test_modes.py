@@ -1,5 +1,6 @@
 """Modal analysis: analytic frequencies, exudyn against numpy, rigid-body modes, Campbell."""
 
+import dataclasses
 import math
 import types
 
@@ -7,27 +8,32 @@ import matplotlib
 import numpy as np
 import pytest
 
+from drivetrain.driveline import driveline_parameters
 from drivetrain.lumped8 import LineOfAction, Lumped8Model, Lumped8Parameters, static_state
 from drivetrain.modes import (
     ModalInputError,
     campbell,
     chain_system,
+    driveline_chain,
     engine_orders,
     exudyn_chain,
     exudyn_eigenfrequencies,
     exudyn_matrix_system,
     lumped8_system,
     mesh_orders,
+    modal_damping_ratios,
     modes,
     plot_campbell,
     torsional_system,
 )
+from drivetrain.simulation import load_mesh_table
 from drivetrain.torsional import (
     FixedMesh,
     TorsionalParameters,
     gear_side_inertia,
     linear_mesh_frequency,
 )
+from scenarios import load_scenario
 
 matplotlib.use("Agg")
 
@@ -176,3 +182,112 @@ def test_bad_modal_inputs():
         chain_system([1.0, 2.0], [1e3, 2e3])
     with pytest.raises(ModalInputError, match="each must be finite and > 0"):
         chain_system([1.0, -2.0], [1e3])
+
+
+# ---------------------------------------------------------------------------
+# The driveline (drivetrain.driveline) linearised per gear
+# ---------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def van():
+    """The seed 003 light van's driveline (nedc scenario) and its mean mesh stiffness at 300 N·m."""
+    scenario = load_scenario("nedc")
+    table = load_mesh_table(scenario)
+    stiffness = float(np.mean(table.angle_slice(300.0, "drive").stiffness))
+    return driveline_parameters(scenario, table), stiffness
+
+
+def test_exudyn_driveline_chain_equals_numpy_eigenvalues_of_the_same_matrices(van):
+    params, stiffness = van
+    for gear in range(1, len(params.gear_ratios) + 1):
+        chain = driveline_chain(params, gear, stiffness)
+        system = chain.system()
+        # numpy, independently of modes(): eigenvalues of M^-1 K
+        omega2 = np.sort(np.linalg.eigvals(np.linalg.solve(system.mass, system.stiffness)).real)
+        reference = np.sqrt(omega2[1:]) / (2 * math.pi)
+        container, mbs = chain.exudyn()
+        ex = exudyn_eigenfrequencies(mbs)
+        assert ex.size == 6
+        np.testing.assert_allclose(ex[1:], reference, rtol=1e-3)
+        np.testing.assert_allclose(modes(system).frequencies[1:], reference, rtol=1e-9)
+        assert ex[0] < 1e-3 * reference[0]  # the free chain's rigid-body mode
+
+
+def test_rigid_clutch_propshaft_and_mesh_leave_the_shuffle_of_the_wheel_side_chain(van):
+    """Rigid clutch damper, propshaft and mesh lump engine … ring gear on the wheel side.
+
+    Referred to the wheels (i = i_g·i_f, i_f = λg/λp = N_g/N_p) the lumped inertia is
+    J1 = (J_e + J_d)·i² + J_p·i_f² + J_g; the half-shafts k1 join it to the wheel J_w
+    and the tyre carcass k2 joins the wheel to the vehicle J_v. Free-free, ω² solves
+    ω⁴ − ω²·[k1(1/J1 + 1/J_w) + k2(1/J_w + 1/J_v)] + k1·k2·(J1 + J_w + J_v)/(J1·J_w·J_v) = 0,
+    and for J_w → 0 the springs act in series, k = k1·k2/(k1 + k2), on two inertias:
+    ω² = k·(1/J1 + 1/J_v).
+    """
+    params, stiffness = van
+    big = 1e4
+    rigid = dataclasses.replace(
+        params,
+        clutch_stiffness=big * params.clutch_stiffness,
+        propshaft_stiffness=big * params.propshaft_stiffness,
+    )
+    i_f = params.mesh.lambda_g / params.mesh.lambda_p
+    i = params.gear_ratios[0] * i_f
+    j1 = (
+        (params.engine_inertia + params.disc_inertia) * i**2
+        + params.mesh.pinion_inertia * i_f**2
+        + params.mesh.gear_inertia
+    )
+    jv, k1, k2 = params.vehicle_inertia, params.halfshaft_stiffness, params.tyre_stiffness
+    jw = params.wheel_inertia
+    b = k1 * (1 / j1 + 1 / jw) + k2 * (1 / jw + 1 / jv)
+    c = k1 * k2 * (j1 + jw + jv) / (j1 * jw * jv)
+    omega2 = np.array([b - math.sqrt(b * b - 4 * c), b + math.sqrt(b * b - 4 * c)]) / 2
+    f = modes(driveline_chain(rigid, 1, big * stiffness).system()).elastic_frequencies
+    np.testing.assert_allclose(f[:2], np.sqrt(omega2) / (2 * math.pi), rtol=1e-4)
+    light_wheel = dataclasses.replace(rigid, wheel_inertia=1e-3)
+    shuffle = modes(driveline_chain(light_wheel, 1, big * stiffness).system()).frequencies[1]
+    series = k1 * k2 / (k1 + k2)
+    two_inertia = math.sqrt(series * (1 / j1 + 1 / jv)) / (2 * math.pi)
+    assert shuffle == pytest.approx(two_inertia, rel=1e-4)
+
+
+def test_shuffle_frequency_is_2_to_8_hz_and_rises_with_the_gear(van):
+    # passenger cars and vans: 2-8 Hz; drivetrain.driveline.ANTI_JERK_DAMPING is tuned
+    # for a 3 Hz 1st-gear shuffle. A higher gear reflects less engine inertia.
+    params, stiffness = van
+    shuffle = [
+        modes(driveline_chain(params, g, stiffness).system()).elastic_frequencies[0]
+        for g in range(1, len(params.gear_ratios) + 1)
+    ]
+    assert 2.0 <= shuffle[0] <= 4.0
+    assert all(2.0 <= f <= 8.0 for f in shuffle)
+    assert np.all(np.diff(shuffle) > 0.0)
+
+
+def test_driveline_mesh_mode_is_the_pinion_against_the_ring_gear(van):
+    # the half-shafts (12 kN·m/rad) are soft next to the mesh (k·λg² ≈ 1.1 MN·m/rad):
+    # the top mode is the 2-DOF mesh mode of pinion and ring gear alone
+    params, stiffness = van
+    f = modes(driveline_chain(params, 1, stiffness).system()).frequencies
+    assert f[-1] == pytest.approx(linear_mesh_frequency(params.mesh, stiffness), rel=0.05)
+
+
+def test_modal_damping_ratio_of_a_two_inertia_chain_with_a_dashpot():
+    # C = (c/k)·K is proportional: ζ = c·ω/(2k) exactly
+    i1, i2, k, c, r = 0.3, 2.0, 5.0e4, 12.0, 2.5
+    system = chain_system([i1, i2], [k], [r], dampings=[c])
+    result = modes(system)
+    omega = 2 * math.pi * result.elastic_frequencies[0]
+    ratios = modal_damping_ratios(system, result)
+    assert math.isnan(ratios[0])
+    assert ratios[1] == pytest.approx(c * omega / (2 * k), rel=1e-12)
+
+
+def test_driveline_chain_rejects_a_gear_the_gearbox_does_not_have(van):
+    params, stiffness = van
+    with pytest.raises(ModalInputError, match=r"gears 1 … 5"):
+        driveline_chain(params, 6, stiffness)
+    with pytest.raises(ModalInputError, match="no damping matrix"):
+        undamped = chain_system([1.0, 2.0], [1e3])
+        modal_damping_ratios(undamped, modes(undamped))
