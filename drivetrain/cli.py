@@ -16,8 +16,6 @@ from pathlib import Path
 __all__ = ["main"]
 
 
-#: Tables a ``--vehicle FILE`` may set (the vehicle and its powertrain).
-VEHICLE_TABLES = ("vehicle", "engine", "gearbox", "driver", "model")
 #: Built-in scenario a user cycle CSV runs in (full driveline, cycle settings).
 CYCLE_BASE_SCENARIO = "wltc3b"
 
@@ -45,56 +43,12 @@ def cycle_scenario(path):
     )
 
 
-def with_vehicle(scenario, path):
-    """The scenario with the tables of a vehicle file merged in.
-
-    Parameters
-    ----------
-    scenario : scenarios.Scenario
-    path : str or Path
-        TOML file with any of the tables :data:`VEHICLE_TABLES`; its keys
-        replace the scenario's, keys it omits keep the scenario's values
-        (a sub-table such as ``[vehicle.rolling_resistance]`` is replaced whole).
-
-    Raises
-    ------
-    scenarios.SpecError
-        Unknown tables or keys, naming the file.
-    """
-    import tomllib
-
-    from scenarios import SpecError, parse_scenario
-    from scenarios._spec import dumps
-
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-        override = tomllib.loads(text)
-    except FileNotFoundError:
-        raise SpecError("vehicle file not found", file=path) from None
-    except tomllib.TOMLDecodeError as err:
-        raise SpecError(f"not valid TOML ({err})", file=path) from None
-    for key in override:
-        if key not in VEHICLE_TABLES:
-            raise SpecError(
-                "not a vehicle table", file=path, key=key, allowed=", ".join(VEHICLE_TABLES)
-            )
-    merged = tomllib.loads(scenario.to_toml())
-    for section, table in override.items():
-        merged.setdefault(section, {}).update(table)
-    merged["description"] = f"{scenario.description}; vehicle tables from {path}"
-    try:
-        return parse_scenario(dumps(merged))
-    except SpecError as err:  # every merged value that can be wrong came from the file
-        raise err.located(file=path) from None
-
-
 def _run_scenario(args):
-    from scenarios import default_scenario_name, load_scenario
+    from scenarios import apply_vehicle_file, default_scenario_name, load_scenario
 
     name = args.scenario or default_scenario_name()
     scenario = cycle_scenario(name) if str(name).lower().endswith(".csv") else load_scenario(name)
-    return with_vehicle(scenario, args.vehicle) if args.vehicle else scenario
+    return apply_vehicle_file(scenario, args.vehicle) if args.vehicle else scenario
 
 
 def _partial_result(checkpoint, scenario, status: str, message: str):
@@ -158,10 +112,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
         from drivetrain.cycle_analysis import cycle_summary, plot_nvh_efficiency
         from scenarios import CycleDrive
 
-        quasi_static = (
-            sim.driveline.quasi_static() if isinstance(scenario.drive, CycleDrive) else None
-        )
+        cross_check = isinstance(scenario.drive, CycleDrive)
+        complete = result.status == "success"
+        quasi_static = sim.driveline.quasi_static() if cross_check and complete else None
         summary = cycle_summary(result, quasi_static)
+        if cross_check and not complete:
+            summary["quasi_static_skipped"] = (
+                f"the dynamic run ended with status {result.status!r}; the backward-facing "
+                "path is compared with complete runs only"
+            )
     else:
         summary = result.summary()
     summary_path = out / "summary.json"
@@ -173,8 +132,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
             figure = plot_nvh_efficiency(result, summary)
             figure.savefig(out / "nvh_efficiency.png", dpi=130)
             written.append(out / "nvh_efficiency.png")
-    if checkpoint is not None and result.status == "success":
-        checkpoint.remove()
+    if checkpoint is not None and result.status != "interrupted":
+        checkpoint.remove()  # a failed run fails again from its checkpoint: nothing to resume
     wall = time.perf_counter() - t0
     print(_format_summary(summary))
     print(f"wrote {len(written)} files to {out}/ in {wall:.1f} s")
@@ -182,7 +141,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(
             f"interrupted: continue with drivetrain run {args.scenario or ''} --out {out} --resume"
         )
+    if result.status == "failed":
+        print(f"drivetrain: {result.message}", file=sys.stderr)
     return 0 if summary.get("status") == "success" else 1
+
+
+def _relative_difference(value) -> str:
+    """A relative difference as a signed percentage, or ``n/a`` where it is undefined (None)."""
+    return "n/a" if value is None else f"{value:+.2%}"
 
 
 def _format_summary(summary: dict) -> str:
@@ -211,11 +177,11 @@ def _format_summary(summary: dict) -> str:
                 lines.append(f"  {key}: {value}")
     quasi_static = summary.get("quasi_static")
     if quasi_static:
-        lines.append(
-            "  quasi-static cross-check: wheel energy {:+.2%}, axle loss {:+.2%}".format(
-                quasi_static["wheel_energy_difference"], quasi_static["axle_loss_difference"]
-            )
-        )
+        wheel = _relative_difference(quasi_static["wheel_energy_difference"])
+        loss = _relative_difference(quasi_static["axle_loss_difference"])
+        lines.append(f"  quasi-static cross-check: wheel energy {wheel}, axle loss {loss}")
+    if summary.get("quasi_static_skipped"):
+        lines.append(f"  quasi-static cross-check skipped: {summary['quasi_static_skipped']}")
     if summary.get("message"):
         lines.append(f"  message: {summary['message']}")
     return "\n".join(lines)

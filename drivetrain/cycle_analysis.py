@@ -320,7 +320,9 @@ def cycle_summary(result, quasi_static=None, phases=None) -> dict:
         and, with a
         quasi-static result, ``quasi_static`` with its energies and the relative
         differences ``wheel_energy_difference`` and ``axle_loss_difference``
-        ((dynamic − quasi-static)/quasi-static).
+        ((dynamic − quasi-static)/quasi-static; None where the quasi-static
+        figure is zero and the difference is undefined, e.g. a run that ends
+        in the idle start of a cycle).
     """
     ds = decimated(result.ds)
     summary = result.summary()

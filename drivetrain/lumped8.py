@@ -1178,7 +1178,7 @@ class Lumped8Model:
             ``excitation_te``, ``mesh_approach``, ``in_contact``, angles and
             speeds, applied torques, and those of :data:`LUMPED8_CHANNELS`
             (centre displacements, support forces, mesh-point accelerations
-            along the LOA). Attributes include ``loa_acceleration_rms_m_s2``,
+            along the LOA). Attributes include ``loa_acceleration_rms_mps2``,
             the RMS of the relative LOA acceleration about its mean (seed 002's
             objective), and the solver statistics. A diverging run returns the
             samples before the failure with status ``"failed"``.
@@ -1319,7 +1319,7 @@ class Lumped8Model:
         }
         accel = channels["relative_loa_acceleration"]
         if accel.size:
-            attrs["loa_acceleration_rms_m_s2"] = rms(accel, detrend="mean")
+            attrs["loa_acceleration_rms_mps2"] = rms(accel, detrend="mean")
         result = Result.from_channels(
             {name: values for name, values in channels.items() if name == "t" or name in CHANNELS},
             attrs,

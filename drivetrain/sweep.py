@@ -110,7 +110,7 @@ ROW_COLUMNS = (
     "mesh_force_max_N",
     "mesh_force_rms_N",
     "mesh_force_fluctuation_rms_N",
-    "loa_acceleration_rms_m_s2",
+    "loa_acceleration_rms_mps2",
     "contact_loss_fraction",
     "status",
     "message",
@@ -842,6 +842,18 @@ def _run_lumped8(task: SweepTask):
     return result, result.ds["relative_loa_acceleration"].values
 
 
+def _set_point_rpm(pinion_speed: float) -> float:
+    """A set-point speed [rad/s] in rpm, to 12 significant digits.
+
+    The CLI converts rpm to rad/s once; converting back must give the rpm
+    the user wrote (3000, not 3000.0000000000005), so the round-off of the
+    two conversions is cut off.
+    """
+    from scenarios.units import radps_to_rpm
+
+    return float(f"{float(radps_to_rpm(pinion_speed)):.12g}")
+
+
 def _optional(value) -> float | None:
     value = float(value)
     return value if math.isfinite(value) else None
@@ -864,8 +876,11 @@ def run_task(task: SweepTask) -> dict:
         :data:`ROW_COLUMNS`: set point (``pinion_speed_rpm``,
         ``pinion_torque_Nm``, ``mesh_frequency_Hz`` = ``N_p·ω_p/(2π)``),
         statistics over ``t >= settle``: measured mean pinion speed, DTE mean,
-        RMS and RMS about the mean [m], mesh force mean, max, RMS and RMS about
-        the mean [N], RMS about the mean of the relative acceleration of the
+        RMS and RMS about the mean [m], mesh force mean, peak, RMS and RMS about
+        the mean [N] (the peak ``mesh_force_max_N`` is the largest magnitude in
+        the loading direction: the maximum for ``T >= 0``, drive flank, the
+        minimum, most negative, for ``T < 0``, coast flank), RMS about the mean
+        of the relative acceleration of the
         mesh points along the line of action [m/s²] (seed 002's objective;
         ``d²δ/dt²`` from the equations of motion), the share of time in free
         flight in the backlash; the run's status and message, steps and the
@@ -885,7 +900,7 @@ def run_task(task: SweepTask) -> dict:
     row = dict.fromkeys(ROW_COLUMNS)
     row.update(
         model=task.model.kind,
-        pinion_speed_rpm=float(radps_to_rpm(task.pinion_speed)),
+        pinion_speed_rpm=_set_point_rpm(task.pinion_speed),
         pinion_torque_Nm=task.pinion_torque,
         mesh_frequency_Hz=float(mesh_frequency(task.pinion_speed, task.model.pinion_teeth)),
         duration_s=task.duration,
@@ -900,6 +915,7 @@ def run_task(task: SweepTask) -> dict:
         dte = ds["dte"].values[window]
         force = ds["mesh_force"].values[window]
         accel = acceleration[window]
+        peak = np.max(force) if task.pinion_torque >= 0.0 else np.min(force)
         row.update(
             pinion_speed_mean_rpm=_optional(
                 radps_to_rpm(np.mean(ds["pinion_speed"].values[window]))
@@ -908,10 +924,10 @@ def run_task(task: SweepTask) -> dict:
             dte_rms_m=_optional(_rms(dte)),
             dte_fluctuation_rms_m=_optional(np.std(dte)),
             mesh_force_mean_N=_optional(np.mean(force)),
-            mesh_force_max_N=_optional(np.max(force)),
+            mesh_force_max_N=_optional(peak),
             mesh_force_rms_N=_optional(_rms(force)),
             mesh_force_fluctuation_rms_N=_optional(np.std(force)),
-            loa_acceleration_rms_m_s2=_optional(np.std(accel)),
+            loa_acceleration_rms_mps2=_optional(np.std(accel)),
             contact_loss_fraction=_optional(1.0 - np.mean(ds["in_contact"].values[window])),
         )
     return row
@@ -951,13 +967,14 @@ class PointCache:
         return self.directory / f"{key}.json"
 
     def load(self, key: str) -> dict | None:
-        """The cached row of a key, or None (missing or unreadable: computed again)."""
+        """The cached row of a key, or None (missing, unreadable, other columns: computed again)."""
         try:
             entry = json.loads(self.path(key).read_text())
         except (OSError, ValueError):
             return None
         row = entry.get("row") if isinstance(entry, dict) else None
-        return row if isinstance(row, dict) and entry.get("key") == key else None
+        valid = isinstance(row, dict) and tuple(row) == ROW_COLUMNS and entry.get("key") == key
+        return row if valid else None
 
     def store(self, key: str, task: SweepTask, row: dict) -> None:
         """Write a row atomically (temporary file in the folder, then ``os.replace``)."""
@@ -1022,19 +1039,57 @@ def _local_results(pending: dict, runner: Callable, workers: int):
     pool.shutdown(wait=True)
 
 
+async def _scheduler_identity(address: str, timeout: float):
+    """The reply of the server at ``address`` to the Dask ``identity`` request."""
+    from distributed.comm import connect
+
+    comm = await connect(address, timeout=timeout)
+    try:
+        await comm.write({"op": "identity", "reply": True})
+        return await comm.read()
+    finally:
+        comm.abort()
+
+
+def _identity_within(address: str, timeout: float):
+    """:func:`_scheduler_identity` cut off after ``timeout`` [s].
+
+    It runs on an event loop of its own in a helper thread, so that a caller
+    with a running loop (a Jupyter kernel) can use it too.
+    """
+    import asyncio
+    from concurrent.futures import ThreadPoolExecutor
+
+    probe = asyncio.wait_for(_scheduler_identity(address, timeout), timeout)
+    with ThreadPoolExecutor(max_workers=1) as thread:
+        return thread.submit(asyncio.run, probe).result()
+
+
 def _connect(address: str, timeout: float):
-    """A ``distributed.Client`` for a scheduler address, or a clear error within ``timeout``."""
+    """A ``distributed.Client`` for a scheduler address, or a clear error within ``timeout``.
+
+    The server is asked for its identity first, under a hard deadline: a
+    port that accepts connections but does not speak the Dask protocol (or
+    answers with something else) would otherwise keep ``Client`` waiting
+    without limit. The client is built only once a scheduler has answered.
+    """
     try:
         from distributed import Client
     except ImportError as err:
         raise SweepInputError(
             f"--scheduler {address!r} needs dask.distributed: pip install distributed ({err})"
         ) from None
+    deadline = time.monotonic() + timeout
     try:
-        return Client(address, timeout=timeout, set_as_default=False)
-    except (OSError, TimeoutError, ValueError, TypeError) as err:
+        identity = _identity_within(address, timeout)
+        if not (isinstance(identity, dict) and identity.get("type") == "Scheduler"):
+            raise ValueError(f"the server answered {identity!r:.80}, not as a Dask scheduler")
+        remaining = max(deadline - time.monotonic(), 0.1 * timeout)
+        return Client(address, timeout=remaining, set_as_default=False)
+    except Exception as err:  # anything a foreign server or a bad address provokes
+        reason = f"{type(err).__name__}: {err}" if str(err) else "no answer to the handshake"
         raise SchedulerUnreachableError(
-            f"cannot reach the Dask scheduler at {address!r} within {timeout:g} s ({err}); "
+            f"cannot reach the Dask scheduler at {address!r} within {timeout:g} s ({reason}); "
             "check the address (tcp://HOST:PORT) and that a scheduler runs there, or leave "
             "out --scheduler to use the local process pool"
         ) from None
@@ -1174,7 +1229,7 @@ class SweepResult:
 
 
 def _describe(task: SweepTask) -> str:
-    rpm = task.pinion_speed * 60.0 / (2.0 * math.pi)
+    rpm = _set_point_rpm(task.pinion_speed)
     return f"{task.model.kind} at {rpm:.6g} rpm, {task.pinion_torque:.6g} N·m"
 
 
@@ -1271,7 +1326,7 @@ def run_sweep(
             row = dict.fromkeys(ROW_COLUMNS)
             row.update(
                 model=task.model.kind,
-                pinion_speed_rpm=task.pinion_speed * 60.0 / (2.0 * math.pi),
+                pinion_speed_rpm=_set_point_rpm(task.pinion_speed),
                 pinion_torque_Nm=task.pinion_torque,
                 status="error",
                 message=failures[index],

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from drivetrain.cli import main
+from drivetrain.cli import _format_summary, main
 
 SUMMARY_KEYS = {
     "scenario",
@@ -73,3 +73,50 @@ def test_unknown_scenario_names_the_closest(capsys, tmp_path):
     assert code == 2
     err = capsys.readouterr().err
     assert "seed003_acceleration" in err
+
+
+def test_nedc_idle_start_prints_n_a_for_the_undefined_quasi_static_differences(capsys, tmp_path):
+    # the NEDC idles for its first 11 s: the backward-facing path has no wheel energy and
+    # no axle loss there, so the relative differences (dynamic - QS)/QS are undefined
+    code = main(["run", "nedc", "--duration", "2", "--out", str(tmp_path), "--quiet", "--no-plots"])
+    assert code == 0
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    quasi_static = summary["quasi_static"]
+    assert quasi_static["cycle_energy_wheel_J"] == 0.0 and quasi_static["axle_loss_J"] == 0.0
+    assert quasi_static["wheel_energy_difference"] is None
+    assert quasi_static["axle_loss_difference"] is None
+    assert "quasi-static cross-check: wheel energy n/a, axle loss n/a" in capsys.readouterr().out
+
+
+def test_defined_relative_differences_print_as_signed_percentages():
+    text = _format_summary(
+        {"quasi_static": {"wheel_energy_difference": -0.0123, "axle_loss_difference": None}}
+    )
+    assert text == "  quasi-static cross-check: wheel energy -1.23%, axle loss n/a"
+
+
+def test_run_ending_in_engine_over_speed_writes_the_failed_summary_and_exits_non_zero(
+    capsys, tmp_path
+):
+    # 1st gear prescribed from standstill to 60 km/h at 10 km/h per s: the engine reaches its
+    # 4500 rpm limit at v = w_max r / (i_1 i_f) = 471.24 * 0.317275 / (3.846 * 36/13)
+    # = 14.04 m/s = 50.5 km/h, which the trace passes at t = 1 + 50.5/10 = 6.05 s
+    cycle = tmp_path / "first_gear_to_60.csv"
+    cycle.write_text("t_s,v_kmh,gear\n0,0,0\n1,0,1\n7,60,1\n9,60,1\n")
+    out = tmp_path / "out"
+    code = main(["run", str(cycle), "--out", str(out), "--quiet", "--no-plots"])
+    assert code == 1
+    v_limit_kmh = 3.6 * 471.24 * 0.317275 / (3.846 * 36 / 13)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "failed"
+    assert "engine over-speed" in summary["message"] and "gear 1" in summary["message"]
+    assert 0.9 * v_limit_kmh < summary["vehicle_speed_max_kmh"] < v_limit_kmh
+    assert summary["simulated_s"] < 6.05 + 0.1
+    # the backward-facing path would stop on the same limit: no cross-check, a reason instead
+    assert "quasi_static" not in summary
+    assert "'failed'" in summary["quasi_static_skipped"]
+    assert (out / "result.nc").stat().st_size > 0
+    assert not (out / "result.parts").exists()  # nothing to resume: the failure repeats
+    err = capsys.readouterr().err
+    assert summary["message"] in err
+    assert "quasi-static" not in err and "Traceback" not in err

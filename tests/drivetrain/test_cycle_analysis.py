@@ -420,3 +420,28 @@ def test_plot_nvh_efficiency_draws_the_phase_efficiencies_of_the_summary(cycle_d
     values = [100 * summary["phases"][name]["mesh_efficiency"] for name in summary["phases"]]
     np.testing.assert_allclose(widths, values)
     matplotlib.pyplot.close(figure)
+
+
+class FixedQuasiStatic:
+    """A backward-facing result with given energies (the interface cycle_summary reads)."""
+
+    def __init__(self, wheel_J, loss_J):
+        self.wheel_J, self.loss_J = wheel_J, loss_J
+
+    def wheel_energy(self, end):
+        return self.wheel_J
+
+    def axle_loss(self, end):
+        return self.loss_J
+
+    def mesh_efficiency(self, end):
+        return None
+
+
+def test_quasi_static_differences_are_relative_and_undefined_against_a_zero_reference(cycle_ds):
+    result = Result(cycle_ds)
+    dynamic = ca.cycle_summary(result)
+    loss = 0.5 * dynamic["axle_loss_J"]  # the dynamic loss is twice this: difference +100 %
+    summary = ca.cycle_summary(result, FixedQuasiStatic(0.0, loss))
+    assert summary["quasi_static"]["wheel_energy_difference"] is None
+    assert summary["quasi_static"]["axle_loss_difference"] == pytest.approx(1.0, rel=1e-12)

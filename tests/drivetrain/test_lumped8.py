@@ -403,7 +403,7 @@ def test_loa_acceleration_is_the_second_derivative_of_the_dte():
     second = (dte[2:] - 2 * dte[1:-1] + dte[:-2]) / h**2
     accel = ds.relative_loa_acceleration.values[1:-1]
     assert np.max(np.abs(second - accel)) < 2e-3 * np.max(np.abs(accel))
-    assert ds.attrs["loa_acceleration_rms_m_s2"] == pytest.approx(
+    assert ds.attrs["loa_acceleration_rms_mps2"] == pytest.approx(
         np.std(ds.relative_loa_acceleration.values), rel=1e-12
     )
 

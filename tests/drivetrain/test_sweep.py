@@ -1,9 +1,16 @@
 """Sweeps: resonance peaks where modes and mesh orders predict them, cache and resume,
 a killed worker, the Dask cluster against the local pool, and bad input."""
 
+import contextlib
 import functools
+import gc
+import http.server
 import math
 import os
+import socket
+import subprocess
+import sys
+import threading
 import time
 from pathlib import Path
 
@@ -20,6 +27,7 @@ from drivetrain.sweep import (
     SchedulerUnreachableError,
     SweepError,
     SweepInputError,
+    _connect,
     linear_system,
     load_sweep,
     mesh_energy_fractions,
@@ -31,6 +39,7 @@ from drivetrain.sweep import (
     task_key,
 )
 from scenarios import load_scenario
+from scenarios.units import rpm_to_radps
 
 RPM = 2 * math.pi / 60  # rad/s per rpm
 
@@ -100,7 +109,7 @@ def test_torsional_speed_sweep_peaks_at_the_mesh_order_crossing_of_the_mesh_mode
     # acceleration (from the equations of motion) is omega_mesh^2 times the DTE fluctuation
     row = result.rows[peak]
     omega_mesh = 2 * math.pi * row["mesh_frequency_Hz"]
-    assert row["loa_acceleration_rms_m_s2"] == pytest.approx(
+    assert row["loa_acceleration_rms_mps2"] == pytest.approx(
         omega_mesh**2 * row["dte_fluctuation_rms_m"], rel=0.05
     )
     assert row["contact_loss_fraction"] == 0.0
@@ -207,6 +216,77 @@ def test_unreachable_scheduler_fails_within_seconds_naming_the_address(scenario,
     assert time.perf_counter() - start < 6.0
 
 
+@contextlib.contextmanager
+def silent_server():
+    """A local TCP port that accepts connections and never sends a byte."""
+    with socket.create_server(("127.0.0.1", 0)) as server:
+        accepted = []
+
+        def accept():
+            with contextlib.suppress(OSError):  # the socket closes at the end of the test
+                while True:
+                    accepted.append(server.accept()[0])
+
+        threading.Thread(target=accept, daemon=True).start()
+        yield f"tcp://127.0.0.1:{server.getsockname()[1]}"
+        for connection in accepted:
+            connection.close()
+
+
+@contextlib.contextmanager
+def http_server():
+    """A local HTTP server: it answers the Dask handshake with an HTTP 400 page."""
+
+    class Quiet(http.server.BaseHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    with http.server.ThreadingHTTPServer(("127.0.0.1", 0), Quiet) as server:
+        threading.Thread(target=server.serve_forever, daemon=True).start()
+        yield f"tcp://127.0.0.1:{server.server_address[1]}"
+        server.shutdown()
+
+
+@pytest.mark.parametrize("server", [silent_server, http_server])
+def test_a_server_that_does_not_speak_dask_fails_within_the_connect_timeout(
+    scenario, tmp_path, capfd, server
+):
+    pytest.importorskip("distributed")
+    tasks = short_speed_sweep(scenario, count=2)
+    timeout = 2.0
+    with server() as address:
+        start = time.perf_counter()
+        with pytest.raises(SchedulerUnreachableError) as info:
+            run_sweep(
+                tasks,
+                scheduler=address,
+                connect_timeout=timeout,
+                cache_dir=tmp_path,
+                progress=False,
+            )
+        wall = time.perf_counter() - start
+    assert wall < timeout + 5.0
+    assert address in str(info.value) and "within 2 s" in str(info.value)
+    gc.collect()  # a half-built client would complain here, in its __del__
+    assert "Traceback" not in capfd.readouterr().err
+
+
+def test_a_garbage_scheduler_address_fails_at_once_with_one_clean_message(tmp_path):
+    pytest.importorskip("distributed")
+    start = time.perf_counter()
+    with pytest.raises(SchedulerUnreachableError, match="'notanaddress'.*missing port"):
+        _connect("notanaddress", 3.0)
+    assert time.perf_counter() - start < 1.0
+    # the command line, in a fresh interpreter (unraisable __del__ errors print at its exit)
+    command = [sys.executable, "-m", "drivetrain.cli", "sweep", "seed003_acceleration"]
+    command += ["--speed", "1000:2000:2", "--scheduler", "notanaddress", "--quiet"]
+    command += ["--cache-dir", str(tmp_path / "cache"), "--out", str(tmp_path / "out")]
+    run = subprocess.run(command, capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2
+    (line,) = run.stderr.splitlines()
+    assert line.startswith("drivetrain: error: cannot reach the Dask scheduler at 'notanaddress'")
+
+
 # -- bad input ----------------------------------------------------------------
 
 
@@ -241,10 +321,30 @@ def test_bad_durations_models_and_executor_settings_are_rejected(scenario):
 
 
 def test_rows_have_every_column_with_units_in_the_name(scenario):
-    (task,) = speed_sweep(scenario, [3000 * RPM], 200.0, duration=0.005, settle=0.002)
+    # 3000 rpm -> rad/s -> rpm is 3000.0000000000005 in floating point; the row gives the set point
+    (task,) = speed_sweep(scenario, [rpm_to_radps(3000.0)], 200.0, duration=0.005, settle=0.002)
     row = run_task(task)
     assert tuple(row) == ROW_COLUMNS
+    assert row["pinion_speed_rpm"] == 3000.0
     assert row["mesh_frequency_Hz"] == pytest.approx(13 * 3000 / 60, rel=1e-12)
+    assert all(
+        name.endswith(("_rpm", "_Nm", "_Hz", "_s", "_m", "_N", "_mps2", "_fraction"))
+        for name in ROW_COLUMNS
+        if name not in ("model", "status", "message", "steps")
+    )
+
+
+@pytest.mark.parametrize("torque", [200.0, -200.0])
+def test_peak_mesh_force_is_the_largest_magnitude_on_the_loaded_flank(scenario, torque):
+    # the mesh force carries the torque, F ~ T/lambda_p, with the sign of the loaded flank
+    # (drive +, coast -); its peak lies beyond its RMS, and the RMS beyond the mean magnitude
+    (task,) = load_sweep(scenario, [torque], rpm_to_radps(3000.0), duration=0.01, settle=0.005)
+    row = run_task(task)
+    assert row["status"] == "success"
+    sign = math.copysign(1.0, torque)
+    mean, peak = sign * row["mesh_force_mean_N"], sign * row["mesh_force_max_N"]
+    assert 0.0 < mean <= row["mesh_force_rms_N"] <= peak
+    assert row["mesh_force_fluctuation_rms_N"] > 0.0  # the peak is not just the mean
 
 
 def test_lubricated_friction_scenario_sweeps_with_the_film_friction_of_each_point():
