@@ -14,8 +14,15 @@ A checkpoint is a folder (``<result>.parts`` by the CLI) holding
 :class:`Checkpoint` is the chunk store of :func:`drivetrain.simulation.run_model`:
 a run interrupted by Ctrl-C returns a Result with everything simulated; a run
 that crashed or was killed leaves the folder behind, and running the same
-scenario with the same checkpoint resumes from the last block (identical
-steps, so the resumed series continues the interrupted one exactly).
+scenario with the same checkpoint resumes from the last block.
+
+Only whole chunks reach the disk. A chunk cut short (Ctrl-C stops the model
+at its next controller update, a failure at the failing one) is part of the
+Result but not of the checkpoint, whose state stays at the end of the chunk
+before: the resumed run integrates that chunk again from its start, with the
+step the model chose there and on the same chunk boundaries, so the resumed
+series equals an uninterrupted run sample for sample (a state saved mid-chunk
+would start the next chunk, and its step, at another time).
 """
 
 from __future__ import annotations
@@ -77,6 +84,8 @@ class Checkpoint:
         self._digest = hashlib.sha256(scenario_toml.encode()).hexdigest()
         self._pending: list[dict] = []
         self._pending_since = None
+        self._pending_state = None
+        self._cut_short: dict | None = None
         self.state = None
         self.resumed_from = 0.0
         meta_path = self.folder / "meta.json"
@@ -107,20 +116,29 @@ class Checkpoint:
         return 0 if self.state is None else int(self.state["blocks"])
 
     def append(self, chunk: dict, model) -> None:
-        """Take one chunk; write a block (and the model state) every ``every_s``."""
-        self._pending.append(chunk)
+        """Take one chunk; write a block (and the model state) every ``every_s``.
+
+        A chunk after which ``model.failure`` is set was cut short (stopped or
+        failed): it is kept for :meth:`channels` only, and the whole chunks
+        before it are written with the state they ended in.
+        """
+        if model.failure is not None:
+            self._cut_short = chunk
+            self.flush()
+            return
         if self._pending_since is None:
             self._pending_since = self.resumed_from if self.state else float(chunk["t"][0])
-        end = float(chunk["t"][-1])
-        if model.failure is not None or end - self._pending_since >= self.every_s - 1e-9:
-            self.flush(model)
+        self._pending.append(chunk)
+        self._pending_state = model.checkpoint_state()
+        if float(chunk["t"][-1]) - self._pending_since >= self.every_s - 1e-9:
+            self.flush()
 
     def close(self, model) -> None:
-        """End of a run (finished, failed or interrupted): write what is pending."""
-        self.flush(model)
+        """End of a run (finished, failed or interrupted): write the whole chunks pending."""
+        self.flush()
 
-    def flush(self, model) -> None:
-        """Write the chunks taken since the last block, then the state of ``model``."""
+    def flush(self) -> None:
+        """Write the whole chunks taken since the last block, then the state after them."""
         if not self._pending:
             return
         block = {
@@ -131,16 +149,16 @@ class Checkpoint:
         tmp = self.folder / f"block_{index:06d}.tmp.npz"
         np.savez(tmp, **block)
         os.replace(tmp, path)
-        state = model.checkpoint_state()
-        state["blocks"] = index + 1
+        state = {**self._pending_state, "blocks": index + 1}
         _write_atomic(self.folder / "state.json", json.dumps(state))
         self.state = state
         self.resumed_from = float(state["time"])
         self._pending = []
         self._pending_since = None
+        self._pending_state = None
 
     def channels(self) -> dict[str, np.ndarray]:
-        """All channels on disk and pending, concatenated in time."""
+        """All channels on disk, pending and of a chunk cut short, concatenated in time."""
         parts = []
         for index in range(self._blocks):
             path = self.folder / f"block_{index:06d}.npz"
@@ -150,6 +168,8 @@ class Checkpoint:
             except (OSError, ValueError) as err:
                 raise CheckpointError(f"{path}: unreadable checkpoint block ({err})") from None
         parts.extend(self._pending)
+        if self._cut_short is not None:
+            parts.append(self._cut_short)
         if not parts:
             raise CheckpointError(f"{self.folder}: the checkpoint holds no samples yet")
         return {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}

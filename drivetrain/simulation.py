@@ -223,7 +223,8 @@ def run_model(
     channel_info : dict or None
         Units and long names of channels not in :data:`drivetrain.result.CHANNELS`.
     store : object or None
-        Receives each chunk (``append(chunk, model)``), the end of the run
+        Receives each chunk (``append(chunk, model)``; the chunk was cut short
+        when ``model.failure`` is set after it), the end of the run
         (``close(model)``) and gives all channels (``channels()``), e.g. a
         :class:`drivetrain.checkpoint.Checkpoint` on disk; default
         :class:`MemoryStore`.
@@ -234,15 +235,26 @@ def run_model(
         ``status`` "success", or "failed"/"interrupted" with the time and
         reason in ``message`` and every sample computed before it (no
         non-finite samples).
+
+    Raises
+    ------
+    ModelParameterError
+        ``duration`` or the model's store period not finite and > 0.
     """
     if not (math.isfinite(duration) and duration > 0.0):
         raise ModelParameterError(f"duration = {duration!r} s: must be finite and > 0")
+    period = model.store_period_s
+    if not (math.isfinite(period) and period > 0.0):
+        raise ModelParameterError(
+            f"store period = {period!r} s: must be finite and > 0 (it is 1 / [output] "
+            "store_rate_hz, so the store rate must be finite and > 0)"
+        )
     store = MemoryStore() if store is None else store
     # end on the storage grid so the stored record stays uniformly sampled (spectra and
     # time-frequency maps need that); the end moves back by less than one store period
-    periods = math.floor((duration - model.time) / model.store_period_s + 1e-9)
+    periods = math.floor((duration - model.time) / period + 1e-9)
     if periods >= 1:
-        duration = model.time + periods * model.store_period_s
+        duration = model.time + periods * period
     tolerance = 1e-9 * max(duration, 1.0)
     windows = [(float(a), float(b)) for a, b in full_rate_windows]
     start = time.perf_counter()
@@ -317,10 +329,25 @@ def mesh_table_source(scenario) -> tuple[str, str | None]:
 def load_mesh_table(scenario):
     """The scenario's MeshTable: its ``mesh_table`` file or packaged table, else the gear set's."""
     from contact.meshtable import MeshTable
-    from contact.tables import load_default
+    from contact.tables import list_tables, load_default
 
     name, path = mesh_table_source(scenario)
-    return load_default(name) if path is None else MeshTable.load(path)
+    if path is not None:
+        return MeshTable.load(path)
+    if name not in list_tables():
+        from scenarios.errors import unknown_name_error
+
+        key = "gearset" if scenario.mesh_table is None else "mesh_table"
+        raise unknown_name_error(
+            "packaged mesh table",
+            name,
+            list_tables(),
+            file=scenario.file_of(key),
+            key=key,
+            hint=f"`drivetrain tables {name} --out {name}.nc` computes one; "
+            f'then set mesh_table = "{name}.nc"',
+        )
+    return load_default(name)
 
 
 def torsional_parameters(scenario, table) -> TorsionalParameters:
@@ -544,6 +571,24 @@ class DriveController:
         }
 
 
+def _check_lubricant(scenario) -> None:
+    """The scenario's lubricant must be in the library, named where the scenario set it."""
+    from contact.tribology.lubricant import available_lubricants
+
+    spec = getattr(scenario.model, "mesh_friction", None)
+    if spec is not None and spec.lubricant not in available_lubricants():
+        from scenarios.errors import unknown_name_error
+
+        raise unknown_name_error(
+            "lubricant",
+            spec.lubricant,
+            available_lubricants(),
+            file=scenario.file_of("model.mesh_friction"),
+            section="model.mesh_friction",
+            key="lubricant",
+        )
+
+
 class Simulation:
     """Run a scenario through the model its ``[model] kind`` names.
 
@@ -578,6 +623,7 @@ class Simulation:
         from scenarios.scenario import DrivelineModelSpec
 
         self.scenario = scenario
+        _check_lubricant(scenario)
         self.mesh_table = load_mesh_table(scenario) if mesh_table is None else mesh_table
         self.driveline = None
         if isinstance(scenario.model, DrivelineModelSpec):

@@ -1,5 +1,6 @@
 """Drive cycles end to end through ``drivetrain run``: NEDC tracking, R83 gears, energy
-balance and the quasi-static cross-check; a user CSV with a vehicle file; crash and resume.
+balance and the quasi-static cross-check; a user CSV with a vehicle file; a crash or a
+Ctrl-C, then ``--resume``.
 
 The complete NEDC and WLTC 3b runs are in ``benchmarks/bench_cycle.py`` (minutes each);
 here the first minute of the NEDC (two launches, a stop, the 1->2 gear change) and short
@@ -7,12 +8,14 @@ user cycles keep the suite fast.
 """
 
 import json
+import os
+import signal
 
 import numpy as np
 import pytest
 
 from drivetrain.cli import main
-from drivetrain.driveline import DrivelineModel
+from drivetrain.driveline import DrivelineController, DrivelineModel
 from drivetrain.result import Result
 from scenarios import load_scenario
 
@@ -69,11 +72,42 @@ def test_nedc_energy_balance_closes_and_matches_the_quasi_static_path(nedc_minut
         assert attrs[f"energy_{term}_J"] > 0.0
 
 
-def _user_cycle(tmp_path):
-    path = tmp_path / "my_cycle.csv"
+def _user_cycle(folder):
+    path = folder / "my_cycle.csv"
     rows = ["t_s,v_kmh", "0,0", "2,0", "8,20", "12,20", "16,0", "18,0"]
     path.write_text("\n".join(rows) + "\n")
     return path
+
+
+#: Simulated time of the stop-and-resume runs [s]: the standstill, the launch and a cruise
+#: (the cycle scenario's chunks are 1 s, its checkpoint blocks 10 s).
+RESUMED_DURATION = "12"
+
+
+@pytest.fixture(scope="module")
+def straight_run(tmp_path_factory):
+    """The user cycle's first 12 s run without a stop: the reference of the resumed runs."""
+    folder = tmp_path_factory.mktemp("straight")
+    cycle = _user_cycle(folder)
+    args = ["run", str(cycle), "--duration", RESUMED_DURATION, "--out", str(folder / "out")]
+    assert main([*args, "--quiet", "--no-plots"]) == 0
+    return cycle, Result.load(folder / "out" / "result.nc").ds
+
+
+def _assert_continues_the_straight_run(out, straight):
+    """A resumed run: final summary and no checkpoint left, a uniform record equal to the
+    run without a stop (the fixed-step integration is deterministic)."""
+    assert json.loads((out / "summary.json").read_text())["status"] == "success"
+    assert not (out / "result.parts").exists()
+    resumed = Result.load(out / "result.nc").ds
+    t = resumed.t.values
+    np.testing.assert_allclose(np.diff(t), 1.0 / resumed.attrs["store_rate_Hz"], rtol=1e-9)
+    assert t[-1] == pytest.approx(float(RESUMED_DURATION))
+    assert resumed.attrs["steps"] == straight.attrs["steps"]
+    for name in straight.data_vars:
+        np.testing.assert_allclose(
+            resumed[name].values, straight[name].values, rtol=1e-12, atol=0.0, err_msg=name
+        )
 
 
 def test_user_cycle_csv_with_a_vehicle_file_writes_result_summary_and_plots(tmp_path):
@@ -103,9 +137,10 @@ def test_vehicle_file_with_an_unknown_table_is_rejected_naming_the_file(tmp_path
     assert "bad.toml" in capsys.readouterr().err
 
 
-def test_crashed_run_keeps_its_samples_and_resumes(tmp_path, monkeypatch, capsys):
-    cycle = _user_cycle(tmp_path)
+def test_crashed_run_keeps_its_samples_and_resumes(straight_run, tmp_path, monkeypatch, capsys):
+    cycle, straight = straight_run
     out = tmp_path / "out"
+    run = ["run", str(cycle), "--duration", RESUMED_DURATION, "--out", str(out), "--quiet"]
     advance = DrivelineModel.advance
 
     def crash_after_ten_seconds(self, duration, store_period=None):
@@ -114,14 +149,39 @@ def test_crashed_run_keeps_its_samples_and_resumes(tmp_path, monkeypatch, capsys
         return advance(self, duration, store_period)
 
     monkeypatch.setattr(DrivelineModel, "advance", crash_after_ten_seconds)
-    assert main(["run", str(cycle), "--out", str(out), "--quiet", "--no-plots"]) == 1
+    assert main([*run, "--no-plots"]) == 1
     assert "--resume" in capsys.readouterr().err
     partial = Result.load(out / "result.nc")
     assert partial.status == "failed" and "simulated crash" in partial.message
     assert partial.ds.t.values[-1] == pytest.approx(10.0)
     monkeypatch.setattr(DrivelineModel, "advance", advance)
-    assert main(["run", str(cycle), "--out", str(out), "--quiet", "--no-plots", "--resume"]) == 0
-    resumed = Result.load(out / "result.nc").ds
-    assert resumed.t.values[-1] == pytest.approx(18.0)
-    np.testing.assert_array_equal(resumed.t.values[: partial.ds.t.size], partial.ds.t.values)
-    assert np.all(np.diff(resumed.t.values) > 0.0)
+    assert main([*run, "--no-plots", "--resume"]) == 0
+    _assert_continues_the_straight_run(out, straight)
+
+
+def test_ctrl_c_mid_chunk_then_resume_equals_the_run_without_a_stop(
+    straight_run, tmp_path, monkeypatch
+):
+    cycle, straight = straight_run
+    out = tmp_path / "out"
+    run = ["run", str(cycle), "--duration", RESUMED_DURATION, "--out", str(out), "--quiet"]
+    control = DrivelineController.__call__
+    sent = []
+
+    def ctrl_c_at_9_3_s(self, t, state):
+        if t >= 9.3 and not sent:
+            sent.append(t)
+            os.kill(os.getpid(), signal.SIGINT)
+        return control(self, t, state)
+
+    monkeypatch.setattr(DrivelineController, "__call__", ctrl_c_at_9_3_s)
+    assert main([*run, "--no-plots"]) == 1
+    partial = Result.load(out / "result.nc")
+    assert partial.status == "interrupted" and "SIGINT" in partial.message
+    # stopped at the next controller update, inside the chunk from 9 to 10 s
+    assert 9.3 < partial.ds.t.values[-1] < 10.0
+    assert json.loads((out / "summary.json").read_text())["status"] == "interrupted"
+    assert (out / "result.parts").exists()
+    monkeypatch.setattr(DrivelineController, "__call__", control)
+    assert main([*run, "--no-plots", "--resume"]) == 0
+    _assert_continues_the_straight_run(out, straight)

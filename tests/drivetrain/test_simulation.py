@@ -52,10 +52,11 @@ def test_constant_friction_mesh_loss_equals_mu_arm_over_radius(short_run):
 
 def test_default_manoeuvre_reaches_60_mph_shifting_at_the_stated_engine_speeds():
     scenario = load_scenario()
-    # the tracking and shifts do not need the mesh resolved finely: 5e-5 s, 1 kHz output
+    # the tracking and shifts do not need the mesh resolved finely: at most 5e-5 s (the
+    # scenario's 20 steps per mesh period are the least a scenario accepts), 1 kHz output
     scenario = dataclasses.replace(
         scenario,
-        solver=dataclasses.replace(scenario.solver, step=5e-5, min_steps_per_mesh_period=10),
+        solver=dataclasses.replace(scenario.solver, step=5e-5),
         output=dataclasses.replace(scenario.output, store_rate=1000.0),
     )
     result = Simulation(scenario).run(progress=False)
@@ -120,3 +121,39 @@ def test_scenario_mesh_table_may_name_a_packaged_table_or_a_file(tmp_path):
     fourier.save(tmp_path / "table.nc")
     filed = parse_scenario(f'name = "y"\nmesh_table = "{tmp_path / "table.nc"}"\n')
     assert load_mesh_table(filed).content_hash == fourier.content_hash
+
+
+@pytest.mark.parametrize("store_rate", [math.inf, math.nan])
+def test_run_model_rejects_a_store_rate_giving_no_finite_positive_period(store_rate):
+    # 1 / inf = 0 would divide by zero when the end is rounded to the storage grid
+    from types import SimpleNamespace
+
+    from drivetrain.simulation import run_model
+    from drivetrain.torsional import ModelParameterError
+
+    model = SimpleNamespace(time=0.0, store_period_s=1.0 / store_rate)
+    with pytest.raises(ModelParameterError, match="store_rate_hz"):
+        run_model(model, 1.0)
+
+
+def test_gear_set_without_a_packaged_table_names_the_key_and_how_to_compute_one():
+    scenario = dataclasses.replace(load_scenario("nedc"), gearset="seed002_8x41")
+    with pytest.raises(ValueError) as err:
+        Simulation(scenario)
+    message = str(err.value)
+    assert "nedc.toml" in message and "gearset = 'seed002_8x41'" in message
+    assert "mohammadpour2014_13x36" in message  # the available tables
+    assert "drivetrain tables seed002_8x41" in message
+
+
+def test_unknown_lubricant_is_named_in_the_vehicle_file_that_set_it(tmp_path):
+    from scenarios import apply_vehicle_file
+
+    path = tmp_path / "oil.toml"
+    path.write_text('[model.mesh_friction]\nlubricant = "sae75w90x"\n')
+    scenario = apply_vehicle_file(load_scenario("nedc"), path)
+    with pytest.raises(ValueError) as err:
+        Simulation(scenario)
+    message = str(err.value)
+    assert str(path) in message and "[model.mesh_friction]" in message
+    assert "did you mean 'sae_75w90'" in message
