@@ -11,11 +11,11 @@ The script runs, or loads with ``--from LABEL=PATH``,
 
 - ``seed003``: the default scenario (``seed003_acceleration``: 60 % WOT from
   5 mph, upshifts 2→3 at 3500 rpm and 3→4 at 3200 rpm) with its model set to
-  the full driveline (``[model] kind = "driveline"``, every other key as the
-  scenario's), as ``drivetrain run --vehicle FILE`` does with that table. The
-  default scenario's 2-DOF torsional model has a constant friction coefficient
-  and no mesh-acceleration channel, so its efficiency and NVH would not be
-  comparable with the cycles' driveline runs;
+  the full driveline (``[model] kind = "driveline"`` with that kind's defaults,
+  the model of the cycles' runs), as ``drivetrain run --vehicle FILE`` does
+  with that table. The default scenario's 2-DOF torsional model has a constant
+  friction coefficient and no mesh-acceleration channel, so its efficiency and
+  NVH would not be comparable with the cycles' driveline runs;
 - the cycles of ``--cycles`` (default ``nedc``; ``nedc wltc3b`` adds the WLTC),
   the built-in scenarios with the full driveline (as ``bench_cycle.py``),
 
@@ -48,7 +48,6 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from drivetrain.cli import with_vehicle  # noqa: E402
 from drivetrain.cycle_analysis import (  # noqa: E402
     ACCELERATION_THRESHOLD,
     CYCLE_PARTS,
@@ -63,7 +62,7 @@ from drivetrain.cycle_analysis import (  # noqa: E402
 )
 from drivetrain.result import Result  # noqa: E402
 from drivetrain.simulation import Simulation  # noqa: E402
-from scenarios import default_scenario_name, load_scenario  # noqa: E402
+from scenarios import apply_vehicle_file, default_scenario_name, load_scenario  # noqa: E402
 from scenarios.units import mps_to_kmh  # noqa: E402
 
 #: Label of the seed 003 manoeuvre run.
@@ -83,7 +82,7 @@ def manoeuvre_scenario():
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "driveline.toml"
         path.write_text(DRIVELINE_MODEL_TOML, encoding="utf-8")
-        return with_vehicle(load_scenario(default_scenario_name()), path)
+        return apply_vehicle_file(load_scenario(default_scenario_name()), path)
 
 
 def record(result: Result, source: str) -> dict:

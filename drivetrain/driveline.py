@@ -1134,9 +1134,9 @@ class DrivelineController:
     **Engine.** The combustion torque is ``throttle·T_full(ω_e)``; a PI
     governor (gain :data:`GOVERNOR_GAIN`) holds the engine, while the clutch
     is open, at the synchronous speed of the gear coming next (rev matching;
-    at least idle; while a shift opens the clutch the throttle is off), at the launch or disc speed while slipping, and above
-    idle when closed. Over-speed or stalling ends the run with the time and
-    the gear.
+    at least idle; while a shift opens the clutch the throttle is off), at the
+    launch or disc speed while slipping, and above idle when closed. Over-speed or
+    stalling ends the run with the time and the gear.
     """
 
     def __init__(self, scenario, params: DrivelineParameters, trajectory=None):

@@ -48,10 +48,12 @@ from .manoeuvre import (
     reference_trajectory,
 )
 from .scenario import (
+    VEHICLE_TABLES,
     OutputSpec,
     Scenario,
     SolverSpec,
     TorsionalModelSpec,
+    apply_vehicle_file,
     default_scenario_name,
     list_scenarios,
     load_scenario,
@@ -81,6 +83,7 @@ from .vehicle import (
 __all__ = [
     "SEED003_FINAL_DRIVE_RATIO",
     "SEED003_RIPPLE",
+    "VEHICLE_TABLES",
     "CoastDown",
     "ConstantRolling",
     "CycleDrive",
@@ -105,6 +108,7 @@ __all__ = [
     "Trajectory",
     "Vehicle",
     "aerodynamic_drag",
+    "apply_vehicle_file",
     "closest",
     "coastdown_force",
     "cycle_distance",

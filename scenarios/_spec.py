@@ -88,8 +88,8 @@ class FieldSpec:
         return " and ".join(parts)
 
     def check_number(self, value: float) -> bool:
-        """Whether an SI value lies within the bounds."""
-        if isinstance(value, float) and math.isnan(value):
+        """Whether an SI value is finite and lies within the bounds."""
+        if not math.isfinite(value):
             return False
         return not (
             (self.gt is not None and not value > self.gt)
@@ -213,7 +213,8 @@ def _normalise(spec: FieldSpec, value):
         else:
             value = float(value)
         if not spec.check_number(value):
-            raise _range_error(spec, _file_value(spec, value))
+            problem = "out of range" if math.isfinite(value) else "must be a finite number"
+            raise _range_error(spec, _file_value(spec, value), problem)
         return value
     if spec.kind == "str":
         if not isinstance(value, str):
@@ -230,7 +231,9 @@ def _normalise(spec: FieldSpec, value):
             raise _range_error(spec, value, f"needs at least {spec.min_length} values")
         for v in values:
             if not spec.check_number(v):
-                raise _range_error(spec, _file_value(spec, values), "has a value out of range")
+                finite = math.isfinite(v)
+                problem = "has a value out of range" if finite else "has a value not finite"
+                raise _range_error(spec, _file_value(spec, values), problem)
         return values
     if spec.kind == "intervals":
         try:

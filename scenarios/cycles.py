@@ -6,7 +6,8 @@ Built-in cycles (see ``data/cycles/cycles.toml`` for sources and licences):
 nothing is downloaded at run time.
 
 A cycle CSV has a header naming its columns with units: ``t_s`` (time [s]) and
-one speed column ``v_kmh``, ``v_mph`` or ``v_mps``; an optional ``gear`` column
+one speed column ``v_kmh``, ``v_mph`` or ``v_mps`` (also spelled ``v_km/h``,
+``v_mi/h``, ``v_m/s``); an optional ``gear`` column
 holds the gear engaged during the following interval (0 = neutral / clutch
 open). Other columns are ignored; blank lines and lines starting with ``#`` are
 skipped. Time must start at 0 and increase strictly; speeds must be finite and
@@ -38,6 +39,8 @@ _REGISTRY = CYCLE_DIR / "cycles.toml"
 
 #: Speed column names and their converters to m/s.
 SPEED_COLUMNS = {"v_kmh": kmh_to_mps, "v_mph": mph_to_mps, "v_mps": lambda v: v}
+#: Other spellings of the speed columns' units, read as the column they name.
+SPEED_COLUMN_SPELLINGS = {"v_km/h": "v_kmh", "v_mi/h": "v_mph", "v_m/s": "v_mps"}
 TIME_COLUMN = "t_s"
 GEAR_COLUMN = "gear"
 _DISTANCE_KEYS = {"published_distance_km": km_to_m, "published_distance_mi": mile_to_m}
@@ -281,6 +284,7 @@ def read_cycle_csv(path: str | PathLike, *, name: str | None = None) -> DriveCyc
         raise SpecError("empty drive-cycle file", file=path)
     header_line, header = rows[0]
     columns = [cell.strip().lower() for cell in header]
+    columns = [SPEED_COLUMN_SPELLINGS.get(name, name) for name in columns]
     t_col, v_col, gear_col, to_mps = _header_columns(columns, path, header_line)
     times, speeds, gears = [], [], []
     previous = None
@@ -351,18 +355,22 @@ def _header_columns(columns, path, line):
         )
     speed = [c for c in columns if c in SPEED_COLUMNS]
     if len(speed) != 1:
-        unitless = [c for c in columns if c.startswith(("v", "speed")) and c not in SPEED_COLUMNS]
-        problem = (
-            f"speed column {unitless[0]!r} has no unit"
-            if unitless and not speed
-            else "needs exactly one speed column with its unit"
-        )
+        other = [c for c in columns if c.startswith(("v", "speed")) and c not in SPEED_COLUMNS]
+        if other and not speed:
+            name = other[0]
+            problem = (
+                f"speed column {name!r} has an unknown name or unit"
+                if "_" in name
+                else f"speed column {name!r} has no unit"
+            )
+        else:
+            problem = "needs exactly one speed column with its unit"
         raise SpecError(
             problem,
             file=path,
             line=line,
             value=",".join(columns),
-            allowed=", ".join(SPEED_COLUMNS),
+            allowed=", ".join([*SPEED_COLUMNS, *SPEED_COLUMN_SPELLINGS]),
         )
     gear = columns.index(GEAR_COLUMN) if GEAR_COLUMN in columns else None
     return columns.index(TIME_COLUMN), columns.index(speed[0]), gear, SPEED_COLUMNS[speed[0]]

@@ -127,6 +127,7 @@ def unknown_name_error(
     file: str | PathLike | None = None,
     section: str | None = None,
     key: str | None = None,
+    hint: str | None = None,
 ) -> SpecError:
     """Build the error for a name that is not among the known ``names``.
 
@@ -140,10 +141,15 @@ def unknown_name_error(
         The unknown name.
     names : iterable of str
         The known names.
+    file, section, key : optional
+        Where the name was given (see :class:`SpecError`).
+    hint : str, optional
+        Further advice, after the suggestion of the closest name.
     """
     names = sorted(names)
     suggestion = closest(name, names)
-    hint = f"did you mean {suggestion!r}?" if suggestion else None
+    advice = [f"did you mean {suggestion!r}?"] if suggestion else []
+    hint = "; ".join([*advice, *([hint] if hint else [])]) or None
     if key is None:
         return SpecError(
             f"unknown {kind} {name!r}",

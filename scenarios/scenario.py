@@ -458,6 +458,10 @@ def write_model(model: ModelSpec) -> dict:
     return to_variant_table(model, "kind", model.KIND)
 
 
+#: Fewest integration steps per mesh period a scenario may ask for (issue 6).
+MIN_STEPS_PER_MESH_PERIOD = 20
+
+
 @dataclass(frozen=True)
 class SolverSpec:
     """Time integration settings.
@@ -467,7 +471,9 @@ class SolverSpec:
     step : float [s]
         Largest time step, default 1e-5 s.
     min_steps_per_mesh_period : int
-        The step is also kept below one mesh period / this, default 20.
+        The step is also kept below one mesh period / this, default and
+        minimum :data:`MIN_STEPS_PER_MESH_PERIOD` (fewer steps do not resolve
+        the mesh-frequency content of the transmission error).
     min_steps_per_mode_period : int
         ... and below one period of the stiffest mesh mode / this, default 8
         (explicit RK4 at 8 steps per period damps a mode by 0.2 % of critical
@@ -482,7 +488,12 @@ class SolverSpec:
     """
 
     step: float = spec_field("step_s", 1e-5, unit="s", gt=0.0, le=1e-2)
-    min_steps_per_mesh_period: int = spec_field("min_steps_per_mesh_period", 20, kind="int", ge=1)
+    min_steps_per_mesh_period: int = spec_field(
+        "min_steps_per_mesh_period",
+        MIN_STEPS_PER_MESH_PERIOD,
+        kind="int",
+        ge=MIN_STEPS_PER_MESH_PERIOD,
+    )
     min_steps_per_mode_period: int = spec_field("min_steps_per_mode_period", 8, kind="int", ge=4)
     update_period: float = spec_field("update_period_s", 1e-3, unit="s", gt=0.0, le=0.1)
     duration: float | None = spec_field("duration_s", None, unit="s", gt=0.0)
@@ -549,6 +560,10 @@ class Scenario:
     output : OutputSpec
     source_file : Path or None
         File the scenario was loaded from (not compared, not written).
+    table_files : tuple of (str, Path)
+        Tables replaced from vehicle files (:func:`apply_vehicle_file`), as
+        ``(table, file)`` in the order applied (not compared, not written);
+        :meth:`file_of` tells which file a table came from.
     """
 
     name: str = spec_field("name", DEFAULT_SCENARIO, kind="str")
@@ -566,6 +581,7 @@ class Scenario:
     solver: SolverSpec = nested_field("solver", SolverSpec)
     output: OutputSpec = nested_field("output", OutputSpec)
     source_file: Path | None = dataclasses.field(default=None, compare=False)
+    table_files: tuple[tuple[str, Path], ...] = dataclasses.field(default=(), compare=False)
 
     def __post_init__(self):
         check_fields(self)
@@ -587,20 +603,90 @@ class Scenario:
                         value=gear,
                         allowed=f"1 to {gears}",
                     )
-        elif drive.gear_choice == "prescribed" and drive.cycle.gear.max() > gears:
-            first = int(np.argmax(drive.cycle.gear > gears))
-            raise SpecError(
-                f"cycle {drive.cycle.name!r} prescribes gear {drive.cycle.gear[first]} "
-                f"at t = {drive.cycle.t[first]:g} s",
-                section="drive",
-                key="gear_choice",
-                value=drive.gear_choice,
-                allowed=f"cycles using gears 1 to {gears} (the gearbox has {gears})",
-            )
+        elif drive.gear_choice == "prescribed":
+            _check_prescribed_gears(drive.cycle, gears)
+        _check_full_rate_windows(self)
+
+    def file_of(self, section: str) -> Path | None:
+        """The file a table's keys came from, for messages about them.
+
+        Parameters
+        ----------
+        section : str
+            Dotted table name, e.g. ``"model.mesh_friction"``, or a top-level key.
+
+        Returns
+        -------
+        Path or None
+            The last vehicle file that set the table or an enclosing one, else
+            :attr:`source_file`.
+        """
+        for table, file in reversed(self.table_files):
+            if section == table or section.startswith(f"{table}."):
+                return file
+        return self.source_file
 
     def to_toml(self) -> str:
         """The scenario as TOML text, in file units; loading it gives this scenario."""
         return dumps(to_table(self), header=f"Scenario {self.name!r} (scenarios.Scenario.to_toml)")
+
+
+def _check_prescribed_gears(cycle, gears: int) -> None:
+    """Every gear of a prescribing cycle must exist in a gearbox of ``gears`` gears.
+
+    The error names the cycle's CSV file and its ``gear`` column, or for a
+    built-in cycle the ``[drive] gear_choice`` that follows it.
+    """
+    if cycle.gear.max() <= gears:
+        return
+    first = int(np.argmax(cycle.gear > gears))
+    gear = int(cycle.gear[first])
+    where = (
+        {"section": "drive", "key": "gear_choice", "value": "prescribed"}
+        if cycle.source_file is None
+        else {"file": cycle.source_file, "key": "gear", "value": gear}
+    )
+    raise SpecError(
+        f"cycle {cycle.name!r} prescribes gear {gear} at t = {cycle.t[first]:g} s, "
+        "beyond the gearbox",
+        allowed=f"1 to {gears}, or 0 (neutral)",
+        hint="remove the gear column, or shift by engine speed: [drive] gear_choice = 'schedule'",
+        **where,
+    )
+
+
+def _run_end(scenario: Scenario) -> tuple[float, str]:
+    """Longest simulated time of a scenario [s] and what sets it, for messages.
+
+    ``[solver] duration_s`` if given and shorter, else the cycle's duration or
+    the manoeuvre's ``max_duration_s``.
+    """
+    drive = scenario.drive
+    if isinstance(drive, Manoeuvre):
+        end = drive.max_duration
+        what = f"[drive] max_duration_s = {end:g}"
+    else:
+        end = drive.cycle.duration
+        what = f"cycle {drive.cycle.name!r} lasts {end:g} s"
+    duration = scenario.solver.duration
+    if duration is not None and duration < end:
+        return duration, f"[solver] duration_s = {duration:g}"
+    return end, what
+
+
+def _check_full_rate_windows(scenario: Scenario) -> None:
+    """Full-rate windows must lie within the run (a window past its end stores nothing)."""
+    windows = scenario.output.full_rate_windows
+    end, what = _run_end(scenario)
+    if all(stop <= end for _, stop in windows):
+        return
+    raise SpecError(
+        f"a window ends after the run ({what})",
+        section="output",
+        key="full_rate_windows_s",
+        value=[list(window) for window in windows],
+        allowed=f"windows within [0, {end:g}] s",
+    )
 
 
 def scenario_trajectory(
@@ -656,6 +742,88 @@ def parse_scenario(text: str, *, file: str | PathLike | None = None) -> Scenario
         table.setdefault("name", Path(file).stem)
     scenario = from_table(Scenario, table, file=file)
     return dataclasses.replace(scenario, source_file=None if file is None else Path(file))
+
+
+#: Tables a vehicle file may set (the vehicle and its powertrain).
+VEHICLE_TABLES = ("vehicle", "engine", "gearbox", "driver", "model")
+#: Tables that name their variant with a tag key, and the default variant.
+_VARIANT_TAGS = {"model": ("kind", TorsionalModelSpec.KIND)}
+
+
+def _merged_table(base: dict, override: dict, section: str) -> dict:
+    """A table with the keys of ``override`` replacing those of ``base``.
+
+    Sub-tables of ``override`` replace those of ``base`` whole. A table naming
+    another variant (``[model] kind``) starts from that variant's defaults: the
+    keys of the base variant do not belong to it.
+    """
+    if section in _VARIANT_TAGS:
+        tag, default = _VARIANT_TAGS[section]
+        if override.get(tag, base.get(tag, default)) != base.get(tag, default):
+            return dict(override)
+    return {**base, **override}
+
+
+def apply_vehicle_file(scenario: Scenario, path: str | PathLike) -> Scenario:
+    """The scenario with the tables of a vehicle file merged in.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    path : path-like
+        TOML file with any of the tables :data:`VEHICLE_TABLES`; its keys
+        replace the scenario's, keys it omits keep the scenario's values. A
+        sub-table such as ``[vehicle.rolling_resistance]`` is replaced whole,
+        and a ``[model]`` of another ``kind`` replaces the scenario's model
+        whole (keys it omits take that kind's defaults).
+
+    Returns
+    -------
+    Scenario
+        With :attr:`Scenario.table_files` naming ``path`` for its tables.
+
+    Raises
+    ------
+    SpecError
+        Missing file, invalid TOML, a table that is not a vehicle table, an
+        unknown key or a value out of range, naming ``path``.
+    """
+    path = Path(path)
+    try:
+        override = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SpecError("vehicle file not found", file=path) from None
+    except tomllib.TOMLDecodeError as err:
+        raise SpecError(f"not valid TOML ({err})", file=path) from None
+    merged = to_table(scenario)
+    for section, table in override.items():
+        if section not in VEHICLE_TABLES:
+            raise unknown_name_error("vehicle table", section, VEHICLE_TABLES, file=path)
+        if not isinstance(table, dict):
+            raise SpecError("must be a table", file=path, key=section, value=table)
+        merged[section] = _merged_table(merged.get(section, {}), table, section)
+    merged["description"] = f"{scenario.description}; vehicle tables from {path}"
+    try:
+        result = from_table(Scenario, merged)
+    except SpecError as err:  # every merged value that can be wrong came from the file
+        raise err.located(file=path) from None
+    return dataclasses.replace(
+        result,
+        source_file=scenario.source_file,
+        table_files=(*scenario.table_files, *((name, path) for name in _table_names(override))),
+    )
+
+
+def _table_names(tables: dict, prefix: str = "") -> list[str]:
+    """Dotted names of the tables of a TOML tree that set keys of their own."""
+    names = []
+    for key, table in tables.items():
+        if isinstance(table, dict):
+            name = f"{prefix}{key}"
+            if any(not isinstance(value, dict) for value in table.values()):
+                names.append(name)
+            names.extend(_table_names(table, f"{name}."))
+    return names
 
 
 def list_scenarios() -> list[str]:
