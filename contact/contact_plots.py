@@ -237,28 +237,44 @@ def write_table_plots(result, out_dir: str | PathLike, *, tca=None) -> list[Path
     Returns
     -------
     list of Path
-        ``te_<flank>.png``, ``stiffness_<flank>.png``, ``load_share_<flank>.png``,
-        ``pattern_<flank>.png``.
+        Per flank: ``te_<flank>.png`` (:func:`plot_transmission_error`),
+        ``stiffness_<flank>.png`` (:func:`plot_stiffness`),
+        ``load_share_<flank>.png`` and ``pattern_<flank>.png`` at the largest
+        torque (:func:`plot_load_share`, :func:`plot_contact_pattern`) and
+        ``pressure_<flank>.png`` (:func:`plot_pressure_map`) at the largest
+        torque and the angle of its largest cell pressure, solved again there
+        (one loaded contact, :func:`contact.tables_builder.solve_angle`).
     """
     import matplotlib
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
+    from contact.tables_builder import solve_angle
+
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = []
     for flank, results in result.flanks.items():
-        geometry = result.models[flank].geometry
+        model = result.models[flank]
         extra = None if tca is None else tca.get(flank)
-        for name, draw, kwargs in (
-            ("te", plot_transmission_error, {"tca": extra}),
-            ("stiffness", plot_stiffness, {}),
-            ("load_share", plot_load_share, {}),
-            ("pattern", plot_contact_pattern, {"geometry": geometry, "tca": extra}),
+        top = int(np.argmax(results.torque))
+        peak = int(np.argmax(results.max_pressure[top]))
+        solution = solve_angle(
+            model,
+            results.angle[peak],
+            [model.sign * results.torque[top]],
+            misalignment=results.misalignment[top],
+        )[0]
+        for name, draw, subject, kwargs in (
+            ("te", plot_transmission_error, results, {"tca": extra}),
+            ("stiffness", plot_stiffness, results, {}),
+            ("load_share", plot_load_share, results, {}),
+            ("pattern", plot_contact_pattern, results, {"geometry": model.geometry, "tca": extra}),
+            ("pressure", plot_pressure_map, model, {"solution": solution}),
         ):
             fig, ax = plt.subplots(figsize=(7.0, 4.0))
-            draw(results, ax=ax, **kwargs)
+            draw(subject, ax=ax, **kwargs)
             fig.tight_layout()
             path = out / f"{name}_{flank}.png"
             fig.savefig(path, dpi=110)

@@ -29,8 +29,9 @@ The pipeline of one flank (drive or coast):
 5. **Table.** Loaded and unloaded TE along the line of action, the secant mesh
    stiffness ``k = (T/λ_p) / (TE_loa,loaded − TE_loa,unloaded)`` and, per
    pair, load share, contact centre and normal, rotation radii, sliding and
-   entrainment velocity, relative radii, Hertz semi-axes and the largest cell
-   pressure. :func:`build_mesh_table` assembles both flanks into a
+   entrainment velocity, relative radii, Hertz semi-axes (those of a line
+   contact, flagged, where the flanks close no ellipse: :func:`contact_ellipse`)
+   and the largest cell pressure. :func:`build_mesh_table` assembles both flanks into a
    :class:`contact.meshtable.MeshTable` with ``source = "computed"``.
 
 Conventions: torques are pinion torque magnitudes [N·m] in tables; the
@@ -40,9 +41,14 @@ the drive flank's reference (mean-point contact of the reference pair).
 Along the line of action ``TE_loa = flank_sign λ_p θ`` with θ the pinion
 rotation that closes the loaded flank (forward on the drive flank, backward on
 the coast flank), so that ``loaded_te_loa = e + flank_sign T/(λ_p k)``
-(docs/architecture.md). At zero torque the table holds the limit T → 0 of
-the discretised contact: the stiffness of first contact, loaded TE equal to
-the unloaded TE.
+(docs/architecture.md). λ_p is the rotation radius at the drive flank's
+mean point on both flanks (the table's single ``lambda_p_m``): ``k λ_p²`` is
+each flank's torsional stiffness and the TE in gear angle is exact, while
+along the coast flank's own line of action (its mean-point radius, attribute
+``coast_rotation_radius_m``) the stiffness is ``k (λ_p/r_coast)²``, the figure
+``tables-summary.json`` reports per face width. At zero torque the table
+holds the limit T → 0 of the discretised contact: the stiffness of first
+contact, loaded TE equal to the unloaded TE.
 
 References
 ----------
@@ -102,19 +108,25 @@ from contact.tribology.hertz import hertz_point_contact, reduced_modulus
 
 __all__ = [
     "AngleSolution",
+    "ContactEllipse",
     "EdgeContactWarning",
     "FlankModel",
     "FlankResults",
     "GeometryError",
+    "LineContactWarning",
     "TableSettings",
     "TablesResult",
     "build_mesh_table",
+    "check_misalignment",
     "compute_flank",
+    "contact_ellipse",
     "flank_model",
     "hypoid_tooth",
     "pinion_relief",
     "RelievedPinion",
+    "sliding_friction_arm",
     "solve_angle",
+    "torque_levels",
 ]
 
 #: ISO 10300-1 effective face width factor b_eff / b without a known pattern [5]_.
@@ -135,6 +147,10 @@ class GeometryError(SpecError):
 
 class EdgeContactWarning(UserWarning):
     """Part of the load sits on a flank edge (tip, root limit, toe or heel)."""
+
+
+class LineContactWarning(UserWarning):
+    """A loaded pair closes no Hertz ellipse: its semi-axes are those of a line contact."""
 
 
 @dataclass(frozen=True)
@@ -162,9 +178,12 @@ class TableSettings:
     rim_depth_factor : float [-]
         Rim slab depth below the root line, in mean whole depths (> 0).
     friction_coefficient : float [-]
-        Constant μ >= 0 in the moment balance (seed 000 FLTCA); the sliding
-        direction is that of the pinion driving on the flank (forward on the
-        drive flank, in reverse on the coast flank, seed 000's reverse load).
+        Constant μ >= 0 in the moment balance (seed 000 FLTCA). Both flanks
+        slide as in forward rotation, the way ``drivetrain`` uses the tables:
+        the pinion drives the gear on the drive flank, the gear drives the
+        pinion on the coast flank (overrun), so friction adds to the pinion
+        torque of the drive flank and takes from that of the coast flank
+        (:func:`sliding_friction_arm`).
     edge_load_share : float [-]
         Share of the mesh force on edge cells above which an angle is flagged
         as edge contact.
@@ -490,14 +509,16 @@ class RelievedPinion:
         return self.evaluate(u, v, psi).patch
 
 
-def mean_point_rotation_radius(geometry: HypoidGeometry) -> float:
-    """Pinion rotation radius [m] at the drive flank's mean point: λ_p of the tables.
+def mean_point_rotation_radius(geometry: HypoidGeometry, flank: str = "drive") -> float:
+    """Pinion rotation radius [m] at a flank's mean point (the drive flank's: λ_p of the tables).
 
-    ``((x_m - O1) x n1) . omega_1`` with ``n1`` the pinion normal (opposite to
-    the gear's mean normal); :func:`contact.ltca.moment_arm`.
+    ``σ ((x_m - O1) x n1) . omega_1`` with ``n1`` the pinion normal (opposite
+    to the gear's mean normal) and ``σ`` the flank sign;
+    :func:`contact.ltca.moment_arm`.
     """
-    fp, asm = geometry.drive, geometry.assembly
-    return float(moment_arm(fp.mean_point, -fp.mean_normal, asm.pinion_origin, asm.pinion_omega))
+    fp, asm = geometry.flank(flank), geometry.assembly
+    arm = moment_arm(fp.mean_point, -fp.mean_normal, asm.pinion_origin, asm.pinion_omega)
+    return float(FLANK_SIGN[flank] * arm)
 
 
 def flank_model(
@@ -597,6 +618,52 @@ class _MeshState:
         return float(np.min(self.distance[self.valid] / self.rotation_radius[self.valid]))
 
 
+def sliding_friction_arm(assembly, flank: str, points, normals) -> np.ndarray:
+    """Friction arm ``s`` of the loaded contact's moment balance ``T = Σ F (r + μ s)`` [m].
+
+    Parameters
+    ----------
+    assembly : contact.machine.Assembly
+        Mounting of the pair (``relative_velocity``, pinion axis).
+    flank : {"drive", "coast"}
+        Loaded flank; both turn forward (drive: the pinion drives; coast: the
+        gear drives the pinion, overrun).
+    points : array_like (..., 3) [m]
+        Contact points in ``S_h``.
+    normals : array_like (..., 3) [-]
+        Outward unit normals of the pinion flank at the points.
+
+    Returns
+    -------
+    ndarray (...) [m]
+        ``s = σ ((x − O1) × t)·ω̂1`` with ``σ`` the flank sign, ``t`` the unit
+        sliding velocity of the pinion relative to the gear in the tangent
+        plane for forward rotation and ``ω̂1`` the pinion's forward axis
+        (zero where the flanks roll without sliding).
+
+    Notes
+    -----
+    Friction on the pinion opposes its sliding over the gear: the force
+    ``−μF t`` has the moment ``−μF ((x − O1) × t)·ω̂1`` about the forward
+    axis; the normal force ``−F n1`` has ``−F ((x − O1) × n1)·ω̂1 = −σ F r``
+    with the rotation radius ``r > 0`` of the loaded flank. The pinion torque
+    of magnitude ``T`` acts in the closing sense ``σ`` of the flank, so the
+    moment balance ``σ T − σ Σ F r − μ Σ F ((x − O1) × t)·ω̂1 = 0`` is
+    ``T = Σ F (r + μ s)`` with the ``s`` above (seed 000's FLTCA
+    equilibrium). On the coast flank in overrun the sliding is that of
+    forward rotation while the normal force's moment has the opposite sense,
+    hence the factor ``σ``; a pinion driving in reverse on the coast flank
+    would reverse ``t`` and give ``−s``.
+    """
+    points, normals = np.asarray(points, float), np.asarray(normals, float)
+    slide = assembly.relative_velocity(points)
+    slide = slide - np.sum(slide * normals, -1, keepdims=True) * normals
+    speed = np.linalg.norm(slide, axis=-1, keepdims=True)
+    direction = np.where(speed > 0.0, slide / np.where(speed > 0.0, speed, 1.0), 0.0)
+    arm = moment_arm(points, direction, assembly.pinion_origin, assembly.pinion_omega)
+    return FLANK_SIGN[flank] * arm
+
+
 def _mesh_state(model: FlankModel, angle: float, geometry: HypoidGeometry) -> _MeshState:
     """Separations of the pairs within ``_MAX_PAIR_ROLL`` pitches of their mean point."""
     pitch, cells = model.pitch, model.cells
@@ -609,11 +676,7 @@ def _mesh_state(model: FlankModel, angle: float, geometry: HypoidGeometry) -> _M
     asm = geometry.assembly
     radius = model.sign * moment_arm(sep.point, sep.normal, asm.pinion_origin, asm.pinion_omega)
     valid = model.generated[None, :] & sep.on_gear_flank & (radius > 0.0)
-    slide = asm.relative_velocity(sep.point)
-    slide -= np.sum(slide * sep.normal, -1, keepdims=True) * sep.normal
-    speed = np.linalg.norm(slide, axis=-1, keepdims=True)
-    direction = np.where(speed > 0.0, slide / np.where(speed > 0.0, speed, 1.0), 0.0)
-    arm = moment_arm(sep.point, direction, asm.pinion_origin, asm.pinion_omega)
+    arm = sliding_friction_arm(asm, model.flank, sep.point, sep.normal)
     keep = valid.any(axis=1)
     if not keep.any():
         raise NoContactError(
@@ -975,10 +1038,104 @@ _PAIR_FIELDS = (
 )
 
 
+@dataclass(frozen=True)
+class ContactEllipse:
+    """Relative radii and contact semi-axes of one loaded tooth pair.
+
+    Attributes
+    ----------
+    rx, ry : float [m]
+        Principal relative radii, ``rx <= ry`` (``ry`` infinite for a line contact).
+    semi_axis_a, semi_axis_b : float [m]
+        Semi-major and semi-minor axes of the contact.
+    line_contact : bool
+        The smaller principal relative curvature is not positive: no Hertz
+        ellipse closes along the contact line.
+    """
+
+    rx: float
+    ry: float
+    semi_axis_a: float
+    semi_axis_b: float
+    line_contact: bool
+
+
+def contact_ellipse(
+    force, relative_curvatures, e_reduced, loaded_length, *, where: str = ""
+) -> ContactEllipse:
+    """Relative radii and contact semi-axes of a loaded pair: Hertz ellipse or line contact.
+
+    Parameters
+    ----------
+    force : float [N]
+        Normal force of the pair (> 0).
+    relative_curvatures : array_like (2,) [1/m]
+        Principal relative curvatures at the pair's contact centre (any order).
+    e_reduced : float [Pa]
+        Reduced modulus E'.
+    loaded_length : float [m]
+        Length of the pair's loaded cells along the direction of the smaller
+        curvature (used for a line contact only).
+    where : str
+        Flank, torque, angle and pair, for the message.
+
+    Returns
+    -------
+    ContactEllipse
+        Both curvatures positive: the exact elliptical Hertz contact
+        (:func:`contact.tribology.hertz.hertz_point_contact`). The smaller one
+        zero or negative (flanks that do not close an ellipse along the
+        contact line): a line contact, ``ry = inf``, ``a = L/2`` with ``L``
+        the loaded length and ``b = sqrt(8 w' rx / (π E'))`` with the load per
+        length ``w' = F/L`` (Hertz line contact, Johnson eq. 4.43 with
+        ``E' = 2 E*``), flagged ``line_contact``.
+
+    Raises
+    ------
+    GeometryError
+        Curvatures not finite, the larger one not positive (no contact of
+        either kind), or a line contact without a positive loaded length.
+
+    References
+    ----------
+    .. [1] Johnson K.L. (1985) Contact Mechanics, Cambridge University
+       Press, §4.3. doi:10.1017/CBO9781139171731
+    """
+    low, high = np.sort(np.asarray(relative_curvatures, dtype=float))
+    prefix = f"{where}: " if where else ""
+    if not (np.isfinite([low, high]).all() and high > 0.0):
+        raise GeometryError(
+            f"{prefix}principal relative curvatures {low:.4g} and {high:.4g} 1/m at the loaded "
+            "contact; allowed: finite, the larger > 0 (the flanks must be convex towards each "
+            "other across the contact line for a Hertz contact)"
+        )
+    rx = 1.0 / high
+    if low > 0.0:
+        hertz = hertz_point_contact(force, rx, 1.0 / low, e_reduced, method="exact")
+        return ContactEllipse(
+            rx, 1.0 / low, float(hertz.semi_major), float(hertz.semi_minor), line_contact=False
+        )
+    if not (math.isfinite(loaded_length) and loaded_length > 0.0):
+        raise GeometryError(
+            f"{prefix}line contact (smaller relative curvature {low:.4g} 1/m) with loaded length "
+            f"{loaded_length!r} m; allowed: > 0"
+        )
+    width = math.sqrt(8.0 * force / loaded_length * rx / (math.pi * e_reduced))
+    return ContactEllipse(rx, math.inf, 0.5 * loaded_length, width, line_contact=True)
+
+
+def _loaded_length(points, half_u, half_v, axis_u, axis_v, direction) -> float:
+    """Length [m] of cells (centres, half sides and side axes in one frame) along a direction."""
+    along = points @ direction
+    reach = half_u * np.abs(axis_u @ direction) + half_v * np.abs(axis_v @ direction)
+    return float(np.max(along + reach) - np.min(along - reach))
+
+
 def _pair_fields(model: FlankModel, solution: AngleSolution) -> dict:
     """Per-pair kinematics, curvature and pressure of the loaded pairs of one solution.
 
-    Returns ``{label: {field: value, "contact_point": (3,), "contact_normal": (3,)}}``.
+    Returns ``{label: {field: value, "contact_point": (3,), "contact_normal": (3,),
+    "line_contact": bool}}`` (:func:`contact_ellipse`).
     """
     c = solution.contact
     geo = misaligned(model.geometry, solution.misalignment)
@@ -1004,16 +1161,27 @@ def _pair_fields(model: FlankModel, solution: AngleSolution) -> dict:
         loc = second_order_contact(
             point, normal, s1, s2, asm, geo.gearset.synthesis.elastic_approach
         )
-        lam = np.asarray(loc["relative_curvatures"], float)
-        rx, ry = (1.0 / lam[1], 1.0 / lam[0]) if lam[0] > 0.0 else (1.0 / lam[1], math.inf)
         slide = asm.relative_velocity(point)
         slide -= (slide @ normal) * normal
         force = float(c.force[on].sum())
-        if math.isfinite(ry):
-            hertz = hertz_point_contact(force, rx, ry, model.e_reduced, method="exact")
-            axes = float(hertz.semi_major), float(hertz.semi_minor)
-        else:
-            axes = math.inf, math.nan
+        length = _loaded_length(
+            solution.candidates.points[on],
+            cells.half_u[idx],
+            cells.half_v[idx],
+            cells.axis_u[idx] @ pin.T,
+            cells.axis_v[idx] @ pin.T,
+            np.asarray(loc["major_direction"], float),
+        )
+        ellipse = contact_ellipse(
+            force,
+            loc["relative_curvatures"],
+            model.e_reduced,
+            length,
+            where=(
+                f"{model.flank} flank, {abs(solution.torque):g} N·m, pinion angle "
+                f"{math.degrees(solution.angle):.4f} deg, pair {int(label):+d}"
+            ),
+        )
         gear_arm = model.sign * moment_arm(
             solution.candidates.points[on], normals, np.zeros(3), asm.gear_omega
         )
@@ -1024,10 +1192,11 @@ def _pair_fields(model: FlankModel, solution: AngleSolution) -> dict:
             "sliding_velocity": float(np.linalg.norm(slide)),
             "entrainment_velocity": 0.5
             * float(np.linalg.norm(loc["pinion_path_velocity"] + loc["gear_path_velocity"])),
-            "rx": rx,
-            "ry": ry,
-            "semi_axis_a": axes[0],
-            "semi_axis_b": axes[1],
+            "rx": ellipse.rx,
+            "ry": ellipse.ry,
+            "semi_axis_a": ellipse.semi_axis_a,
+            "semi_axis_b": ellipse.semi_axis_b,
+            "line_contact": ellipse.line_contact,
             "max_pressure": float(c.pressure[on].max()),
             "contact_point": point,
             "contact_normal": normal,
@@ -1055,10 +1224,17 @@ class FlankResults:
     misalignment : tuple of Misalignment
         Mounting at each torque.
     lambda_p, lambda_g : float [m]
-        Directional radii of the line of action (``lambda_g = lambda_p N2/N1``).
+        Directional radii of the line of action (``lambda_g = lambda_p N2/N1``):
+        the drive flank's mean-point radii on both flanks (the table's).
+    rotation_radius : float [m]
+        Pinion rotation radius at this flank's own mean point
+        (:func:`mean_point_rotation_radius`; ``lambda_p`` on the drive flank).
     effective_face_width : float [m]
     stiffness : ndarray (n_t, n_a) [N/m]
-        Secant mesh stiffness.
+        Secant mesh stiffness along the line of action of ``lambda_p``: the
+        torsional stiffness ``k λ_p²`` [N·m/rad] is the flank's own; along the
+        flank's own line of action (radius ``rotation_radius``) the stiffness
+        is ``k (λ_p / rotation_radius)²``.
     loaded_te_loa, excitation_te_loa : ndarray (n_t, n_a) [m]
         Loaded TE and the unloaded TE of each torque's mounting, along the LOA.
     unloaded_te_loa : ndarray (n_a,) [m]
@@ -1066,6 +1242,8 @@ class FlankResults:
     pairs_in_contact : ndarray (n_t, n_a) [-]
     edge_load_share : ndarray (n_t, n_a) [-]
         Share of the force on edge cells; ``edge_contact`` is it above the threshold.
+    line_contact : ndarray (n_t, n_a) of bool
+        Angles where a loaded pair is a line contact (:func:`contact_ellipse`).
     max_pressure : ndarray (n_t, n_a) [Pa]
         Largest cell pressure.
     pair : ndarray (n_p,) of int
@@ -1094,6 +1272,7 @@ class FlankResults:
     misalignment: tuple
     lambda_p: float
     lambda_g: float
+    rotation_radius: float
     effective_face_width: float
     stiffness: np.ndarray
     loaded_te_loa: np.ndarray
@@ -1101,6 +1280,7 @@ class FlankResults:
     unloaded_te_loa: np.ndarray
     pairs_in_contact: np.ndarray
     edge_load_share: np.ndarray
+    line_contact: np.ndarray
     max_pressure: np.ndarray
     pair: np.ndarray
     per_pair: dict
@@ -1129,8 +1309,15 @@ class FlankResults:
         return np.array([cell_area[(p > 0.0).ravel()].sum() for p in self.pinion_pattern])
 
     def summary(self) -> list[dict]:
-        """Per-torque figures of ``tables-summary.json`` (SI, unit in each key)."""
+        """Per-torque figures of ``tables-summary.json`` (SI, unit in each key).
+
+        ``mean_stiffness_N_per_m`` is the table's (along the line of action of
+        ``lambda_p``); ``stiffness_per_face_width_N_per_mm_um`` is along the
+        flank's own line of action, ``mean k (λ_p/rotation_radius)² / b_eff``,
+        the figure ISO 10300's c_γ compares with on either flank.
+        """
         rows = []
+        own_loa = (self.lambda_p / self.rotation_radius) ** 2
         for t, torque in enumerate(self.torque):
             mean_k = float(self.stiffness[t].mean())
             loaded = -self.loaded_te_loa[t] / self.lambda_g
@@ -1140,6 +1327,7 @@ class FlankResults:
                     "torque_Nm": float(torque),
                     "mean_stiffness_N_per_m": mean_k,
                     "stiffness_per_face_width_N_per_mm_um": mean_k
+                    * own_loa
                     / self.effective_face_width
                     * 1e-9,
                     "loaded_te_peak_to_peak_rad": float(np.ptp(loaded)),
@@ -1147,6 +1335,7 @@ class FlankResults:
                     "contact_ratio_loaded": float(self.pairs_in_contact[t].mean()),
                     "max_pressure_Pa": float(self.max_pressure[t].max()),
                     "edge_contact_angles": int(self.edge_contact[t].sum()),
+                    "line_contact_angles": int(self.line_contact[t].sum()),
                     "misalignment": self.misalignment[t].to_file_units(),
                     "wall_s": float(self.wall_seconds[t]),
                 }
@@ -1154,23 +1343,83 @@ class FlankResults:
         return rows
 
 
-def _torque_levels(torques) -> np.ndarray:
+def torque_levels(torques, flanks: Sequence[str] = FLANKS, *, key: str = "torques") -> np.ndarray:
+    """Check the torque levels of a table request before any geometry or FE work.
+
+    Parameters
+    ----------
+    torques : array_like [N·m]
+        Pinion torque magnitudes.
+    flanks : sequence of {"drive", "coast"}
+        Flanks to compute: both make a MeshTable, which needs two levels to
+        interpolate in torque.
+    key : str
+        Name of the input in messages (``"--torques"`` for the CLI).
+
+    Returns
+    -------
+    ndarray [N·m]
+        The levels as floats.
+
+    Raises
+    ------
+    SpecError
+        Naming ``key``, the value and the allowed range: not finite or
+        negative levels, levels not strictly increasing, none above zero, or
+        fewer than two levels for both flanks.
+    """
     torque = np.atleast_1d(np.asarray(torques, dtype=float))
     if torque.ndim != 1 or torque.size == 0:
-        raise SpecError("torques: give at least one pinion torque magnitude [N·m]")
+        raise SpecError(f"{key}: give at least one pinion torque magnitude [N·m]")
     bad = ~np.isfinite(torque) | (torque < 0.0)
     if bad.any():
         value = float(torque[bad][0])
         raise SpecError(
-            f"torques: {value!r} N·m; allowed finite >= 0: tables take pinion torque magnitudes "
-            "(a negative pinion torque loads the coast flank, which the coast-flank table "
-            "holds at the magnitude)"
+            f"{key} = {torque.tolist()} N·m: {value!r} N·m; allowed finite >= 0: tables take "
+            "pinion torque magnitudes (a negative pinion torque loads the coast flank, which "
+            "the coast-flank table holds at the magnitude)"
         )
     if np.any(np.diff(torque) <= 0.0):
-        raise SpecError(f"torques: {torque.tolist()} N·m must be strictly increasing")
+        raise SpecError(f"{key} = {torque.tolist()} N·m; allowed: strictly increasing levels")
     if torque.max() <= 0.0:
-        raise SpecError("torques: at least one torque must be > 0 N·m")
+        raise SpecError(f"{key} = {torque.tolist()} N·m; allowed: at least one level > 0 N·m")
+    if len(set(flanks)) == len(FLANKS) and torque.size < 2:
+        raise SpecError(
+            f"{key} = {torque.tolist()} N·m: {torque.size} level; allowed: at least 2 levels for "
+            "a MeshTable of both flanks (the drivetrain interpolates in torque), e.g. "
+            f"[0, {torque[0]:g}]; or compute one flank"
+        )
     return torque
+
+
+def check_misalignment(misalignment, torques, flanks: Sequence[str] = FLANKS) -> None:
+    """Check that a misalignment input covers the flanks and torques of a table request.
+
+    Parameters
+    ----------
+    misalignment : Misalignment, MisalignmentTable or None
+    torques : array_like [N·m]
+        Pinion torque magnitudes (:func:`torque_levels`).
+    flanks : sequence of {"drive", "coast"}
+
+    Raises
+    ------
+    contact.misalignment.MisalignmentError
+        A table without the rows of a flank (``[forward]`` for the drive
+        flank, ``[reverse]`` for the coast flank) or whose rows end below the
+        largest torque, naming the table's source, the rows, the torque and
+        the covered range.
+    SpecError
+        ``misalignment`` of another type.
+
+    Notes
+    -----
+    Resolves the mounting of every flank at zero torque (the unloaded TE) and
+    at every level, as :func:`compute_flank` does.
+    """
+    for flank in flanks:
+        for torque in (0.0, *np.asarray(torques, dtype=float)):
+            _mounting(misalignment, float(torque), flank)
 
 
 def _mounting(misalignment, torque: float, flank: str) -> Misalignment:
@@ -1184,6 +1433,18 @@ def _mounting(misalignment, torque: float, flank: str) -> Misalignment:
         f"misalignment: {type(misalignment).__name__}; allowed None, Misalignment or "
         "MisalignmentTable"
     )
+
+
+def _flagged_angles(flagged: np.ndarray, torque: np.ndarray, angles: np.ndarray) -> str:
+    """``"T N·m: k of n angles (first..last)"`` per torque with flagged angles [deg]."""
+    parts = []
+    for t in np.flatnonzero(flagged.any(axis=1)):
+        where = np.degrees(angles[flagged[t]])
+        parts.append(
+            f"{torque[t]:g} N·m: {where.size} of {angles.size} angles "
+            f"({where[0]:.2f}..{where[-1]:.2f})"
+        )
+    return "; ".join(parts)
 
 
 def compute_flank(
@@ -1216,6 +1477,8 @@ def compute_flank(
     EdgeContactWarning
         Where more than ``settings.edge_load_share`` of the load sits on edge
         cells (naming the torques and angles).
+    LineContactWarning
+        Where a loaded pair is a line contact (:func:`contact_ellipse`).
 
     Notes
     -----
@@ -1227,7 +1490,7 @@ def compute_flank(
     contact, solved at ``_ZERO_TORQUE_FRACTION`` of the largest torque
     relative to the cell-centre θ0.
     """
-    torque = _torque_levels(torques)
+    torque = torque_levels(torques, [model.flank])
     angles = np.arange(model.settings.angles) * model.pitch / model.settings.angles
     mounts = [_mounting(misalignment, float(t), model.flank) for t in torque]
     zero_mount = _mounting(misalignment, 0.0, model.flank)
@@ -1248,6 +1511,7 @@ def compute_flank(
     unloaded = np.zeros(n_a)
     pairs_in = np.zeros((n_t, n_a))
     edge = np.zeros((n_t, n_a))
+    line = np.zeros((n_t, n_a), bool)
     pmax = np.zeros((n_t, n_a))
     seconds = np.zeros((n_t, n_a))
     wall = np.zeros(n_t)
@@ -1282,6 +1546,7 @@ def compute_flank(
                 pmax[t, a] = c.max_pressure
                 seconds[t, a] = sol.solve_seconds
                 fields[t][a] = _pair_fields(model, sol)
+                line[t, a] = any(v.pop("line_contact") for v in fields[t][a].values())
                 on = c.force > 0.0
                 np.maximum.at(pinion_pattern[t], sol.cell[on], c.pressure[on])
                 gear_pattern[t].append(
@@ -1311,6 +1576,7 @@ def compute_flank(
         misalignment=tuple(mounts),
         lambda_p=lam,
         lambda_g=lam_g,
+        rotation_radius=mean_point_rotation_radius(model.geometry, model.flank),
         effective_face_width=model.effective_face_width,
         stiffness=stiffness,
         loaded_te_loa=loaded,
@@ -1318,6 +1584,7 @@ def compute_flank(
         unloaded_te_loa=unloaded,
         pairs_in_contact=pairs_in,
         edge_load_share=edge,
+        line_contact=line,
         max_pressure=pmax,
         pair=pair,
         per_pair=per_pair,
@@ -1328,20 +1595,22 @@ def compute_flank(
         fe_seconds=model.fe_seconds,
         edge_threshold=model.settings.edge_load_share,
     )
-    flagged = results.edge_contact
-    if flagged.any():
-        parts = []
-        for t in np.flatnonzero(flagged.any(axis=1)):
-            where = np.degrees(angles[flagged[t]])
-            parts.append(
-                f"{torque[t]:g} N·m: {where.size} of {n_a} angles ({where[0]:.2f}..{where[-1]:.2f})"
-            )
-        listing = "; ".join(parts)
+    if results.edge_contact.any():
         share = 100 * model.settings.edge_load_share
         warnings.warn(
             f"{model.flank} flank: edge contact (more than {share:g} % of the load on the edge "
-            f"of the contact region; variable edge_contact) at {listing} deg",
+            f"of the contact region; variable edge_contact) at "
+            f"{_flagged_angles(results.edge_contact, torque, angles)} deg",
             EdgeContactWarning,
+            stacklevel=2,
+        )
+    if results.line_contact.any():
+        warnings.warn(
+            f"{model.flank} flank: line contact (a loaded pair's smaller principal relative "
+            "curvature is not positive: its semi_axis_a is half the loaded length, semi_axis_b "
+            "the Hertz line-contact half width, ry infinite; variable line_contact) at "
+            f"{_flagged_angles(results.line_contact, torque, angles)} deg",
+            LineContactWarning,
             stacklevel=2,
         )
     return results
@@ -1374,11 +1643,26 @@ class TablesResult:
     summary: dict
 
 
+#: How the single ``lambda_p_m`` of a computed table serves both flanks (global attribute).
+LAMBDA_P_CONVENTION = (
+    "lambda_p_m is the pinion rotation radius at the drive flank's mean point; both flanks' "
+    "mesh_stiffness and *_te_loa are along its line of action, so mesh_stiffness*lambda_p_m**2 "
+    "is each flank's torsional mesh stiffness [N m/rad] and loaded_te [rad] is exact; along the "
+    "coast flank's own line of action (coast_rotation_radius_m) the stiffness is "
+    "mesh_stiffness*(lambda_p_m/coast_rotation_radius_m)**2"
+)
+
 #: Extra variables of a computed table (beyond the MeshTable contract).
 _EXTRA = {
     "edge_load_share": ("1", "share of the mesh force on the edge of the contact region"),
     "edge_contact": ("1", "1 where edge_load_share exceeds the edge_contact_threshold"),
     "max_cell_pressure": ("Pa", "largest pressure of the loaded contact over all pairs"),
+    "line_contact": (
+        "1",
+        "1 where a loaded pair is a line contact (smaller principal relative curvature <= 0): "
+        "its semi_axis_a is half the loaded length, semi_axis_b the Hertz line-contact half "
+        "width, ry infinite",
+    ),
 }
 
 
@@ -1409,6 +1693,7 @@ def _dataset(flanks: Mapping[str, FlankResults], attrs: dict):
         "unloaded_te": lambda r: -r.unloaded_te_loa / r.lambda_g,
         "edge_load_share": lambda r: r.edge_load_share,
         "edge_contact": lambda r: r.edge_contact.astype(float),
+        "line_contact": lambda r: r.line_contact.astype(float),
         "max_cell_pressure": lambda r: r.max_pressure,
     }
     data = {}
@@ -1482,6 +1767,10 @@ def build_mesh_table(
 
     Raises
     ------
+    SpecError
+        Bad torque levels (:func:`torque_levels`) or a misalignment that does
+        not cover the flanks and torques (:func:`check_misalignment`), raised
+        before the geometry and the FE models are built.
     GeometryError
         The gear set's geometry fails validation (undercut, pointed teeth, no
         surface point), naming the gear set.
@@ -1494,6 +1783,8 @@ def build_mesh_table(
     if not flanks or any(f not in FLANKS for f in flanks) or len(set(flanks)) != len(flanks):
         raise SpecError(f"flanks: {flanks!r}; allowed: one or both of 'drive', 'coast'")
     flanks = [f for f in FLANKS if f in flanks]
+    torque = torque_levels(torques, flanks)
+    check_misalignment(misalignment, torque, flanks)
     spec = gearset if isinstance(gearset, GearSet) else load_gearset(gearset)
     start = time.perf_counter()
     if geometry is None:
@@ -1516,7 +1807,7 @@ def build_mesh_table(
             None if progress is None else (lambda done, total, f=flank: progress(f, done, total))
         )
         results[flank] = compute_flank(
-            models[flank], torques, misalignment=misalignment, progress=report
+            models[flank], torque, misalignment=misalignment, progress=report
         )
     first = results[flanks[0]]
     blank = spec.blank
@@ -1556,6 +1847,12 @@ def build_mesh_table(
             {} if spec.relief is None else to_file_units(spec.relief), sort_keys=True
         ),
         "edge_contact_threshold": float(settings.edge_load_share),
+        "lambda_p_convention": LAMBDA_P_CONVENTION,
+        **(
+            {"coast_rotation_radius_m": float(results["coast"].rotation_radius)}
+            if "coast" in results
+            else {}
+        ),
         "contact_frame": (
             "S_h of contact.surfaces: gear frame at zero gear rotation, z along the gear axis "
             "towards its back"
@@ -1575,6 +1872,7 @@ def build_mesh_table(
         "source": "computed",
         "flanks": {f: r.summary() for f, r in results.items()},
         "lambda_p_m": float(first.lambda_p),
+        "rotation_radius_m": {f: float(r.rotation_radius) for f, r in results.items()},
         "effective_face_width_m": float(first.effective_face_width),
         "geometry_s": geometry_seconds,
         "fe_s": {f: m.fe_seconds for f, m in models.items()},

@@ -15,6 +15,7 @@ from contact.gearsets import load_gearset
 from contact.surfaces import build_geometry
 from contact.tables_builder import (
     EdgeContactWarning,
+    LineContactWarning,
     RelievedPinion,
     build_mesh_table,
     compute_flank,
@@ -214,3 +215,25 @@ def test_unloaded_tca_of_the_relieved_pinion_is_the_zero_torque_limit_of_the_tab
     assert np.ptp(expected) > 1.5 * np.ptp(bare)  # the relief deepens the hand-over dip
     assert np.max(np.abs(table_te - expected)) < 0.08 * np.ptp(expected)
     assert np.max(np.abs(table_te - bare)) > 0.3 * np.ptp(expected)
+
+
+@pytest.mark.parametrize("name", ["iso23509_f3_13x42", "seed002_8x41"])
+def test_packaged_relief_of_the_presets_keeps_moderate_loads_off_the_tooth_edges(
+    name, tmp_path, monkeypatch
+):
+    """The presets' [relief] (a design choice, see their TOML) against their bare generated
+    flanks at 100 and 400 N·m: bare, more than 5 % of the load sits on the flank edges at
+    every angle of both flanks; relieved, no angle is flagged."""
+    monkeypatch.setenv("HYPOID_CACHE_DIR", str(tmp_path))
+    geometry = build_geometry(load_gearset(name))
+    assert geometry.gearset.relief is not None
+    for flank in ("drive", "coast"):
+        relieved = flank_model(geometry, flank, SETTINGS)
+        bare = dataclasses.replace(relieved, relief=np.zeros_like(relieved.relief))
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", EdgeContactWarning)
+            warnings.simplefilter("ignore", LineContactWarning)
+            edge_bare = compute_flank(bare, [100.0, 400.0]).edge_contact
+            edge_relieved = compute_flank(relieved, [100.0, 400.0]).edge_contact
+        assert edge_bare.all(), flank
+        assert not edge_relieved.any(), flank

@@ -8,25 +8,31 @@ defaults is in the report of issue 4 and ``benchmarks/bench_tables.py``.
 import dataclasses
 import json
 import math
+import re
 import warnings
 
 import numpy as np
 import pytest
 from coarse_tables import coarse_settings
 
+import contact.surfaces
+import contact.tables_builder
 from contact.errors import SpecError
 from contact.gearsets import load_gearset
 from contact.meshtable import MeshTable
-from contact.misalignment import Misalignment, seed000_table1
+from contact.misalignment import Misalignment, MisalignmentTable, seed000_table1
 from contact.surfaces import build_geometry
 from contact.tables_builder import (
     EdgeContactWarning,
     GeometryError,
+    LineContactWarning,
     build_mesh_table,
     compute_flank,
+    contact_ellipse,
     solve_angle,
 )
-from contact.tca import NoContactError, unloaded_tca
+from contact.tca import NoContactError, separation, unloaded_tca
+from contact.tribology.hertz import reduced_modulus
 
 GEARSET = "mohammadpour2014_13x36"
 #: nominal pinion torque of the 13x36 light-van set [N·m]: mid-range of its tables
@@ -163,6 +169,212 @@ def test_edge_contact_is_flagged_per_angle_and_warned(built):
     assert any(m.startswith("drive flank: edge contact") for m in messages)
 
 
+def _friction_loss(geometry, model, solution, mu):
+    """Power balance of a loaded contact per unit forward pinion speed [W/(rad/s)].
+
+    Returns ``(loss, friction_power)``: ``loss = T_p ω_p − T_g ω_g − P_n`` with ``T_p``
+    the solver's signed pinion torque, ``T_g`` the gear torque that balances the
+    contact forces (normal ``F n`` and Coulomb friction ``μ F t`` against the pinion's
+    sliding velocity ``v12`` over the gear, both flanks turning forward) and ``P_n =
+    Σ F n·v12`` the work rate of the normal forces on the eased-off flanks at the
+    ideal ratio (0.04 % of the input power here); ``friction_power = Σ μ F |v_s|``.
+    """
+    asm = geometry.assembly
+    force = solution.contact.force
+    points, normals = np.zeros((force.size, 3)), np.zeros((force.size, 3))
+    for label, roll in solution.rolls.items():
+        mine = solution.pair_label == label
+        cells = solution.cell[mine]
+        sep = separation(
+            geometry, model.flank, model.cells.centers[cells], model.cells.normals[cells], roll
+        )
+        points[mine], normals[mine] = sep.point, sep.normal
+    np.testing.assert_allclose(points, solution.candidates.points, atol=1e-12)
+    v12 = asm.relative_velocity(points)  # pinion over gear, per unit forward pinion speed
+    tangential = v12 - np.sum(v12 * normals, -1, keepdims=True) * normals
+    sliding = np.linalg.norm(tangential, axis=-1)
+    on_gear = force[:, None] * normals + mu * force[:, None] * tangential / sliding[:, None]
+    gear_output = np.cross(points, on_gear).sum(axis=0) @ asm.gear_omega  # T_g ω_g per ω_p
+    normal_power = float(np.sum(force * np.sum(normals * v12, -1)))
+    loss = solution.torque - gear_output - normal_power
+    return loss, float(mu * np.sum(force * sliding))
+
+
+@pytest.mark.parametrize("flank", ["drive", "coast"])
+def test_friction_power_is_the_power_lost_between_pinion_and_gear_torques(built, flank):
+    """Energy balance of the loaded contact with Coulomb friction (seed 000 FLTCA moment
+    balance): on the drive flank the pinion drives, on the coast flank the gear drives the
+    pinion (overrun, F < 0 in drivetrain), both turning forward. The loss between the
+    pinion and gear torques equals Σ μ F v_s to rounding; μ = 0 loses nothing. With the
+    drive flank's friction sense on the coast flank the balance misses by 390 % (the
+    solver's torque differs from the forces' by 2 μ Σ F s)."""
+    geometry, result, _ = built
+    plain = result.models[flank]
+    rough = dataclasses.replace(
+        plain, settings=dataclasses.replace(SETTINGS, friction_coefficient=0.08)
+    )
+    angle = plain.reference_angle + 0.3 * plain.pitch
+    solution = solve_angle(plain, angle, [plain.sign * NOMINAL])[0]
+    assert abs(_friction_loss(geometry, plain, solution, 0.0)[0]) < 1e-12 * NOMINAL
+    solution = solve_angle(rough, angle, [plain.sign * NOMINAL])[0]
+    loss, friction = _friction_loss(geometry, rough, solution, 0.08)
+    assert friction > 0.04 * NOMINAL  # 4.4 % (drive) and 5.9 % (coast) of the input power
+    assert loss == pytest.approx(friction, rel=1e-9)
+
+
+def _no_geometry(*args, **kwargs):
+    raise AssertionError("the geometry or the FE model was built before the input was checked")
+
+
+@pytest.fixture
+def no_fe(monkeypatch):
+    """Make building the geometry, the flank model or the FE compliance fail loudly."""
+    monkeypatch.setattr(contact.surfaces, "build_geometry", _no_geometry)
+    monkeypatch.setattr(contact.tables_builder, "flank_model", _no_geometry)
+    monkeypatch.setattr(contact.tables_builder, "tooth_compliance", _no_geometry)
+
+
+_KEYS = ("delta_p_um", "delta_w_um", "delta_y_um", "delta_sigma_urad")
+#: Forward rows up to 200 N·m only, as a file without [reverse] would give.
+_FORWARD_ONLY = MisalignmentTable.from_rows(
+    {"forward": {"torque_Nm": [100.0, 200.0], **dict.fromkeys(_KEYS, [10.0, 20.0])}},
+    source="forward_only.toml",
+)
+
+
+@pytest.mark.parametrize(
+    ("torques", "flanks", "misalignment", "message"),
+    [
+        (
+            [100.0],
+            ("drive", "coast"),
+            None,
+            r"torques = \[100.0\] N·m: 1 level; allowed: at least 2",
+        ),
+        ([100.0, 50.0], ("drive",), None, r"torques = \[100.0, 50.0\] N·m; allowed: strictly incr"),
+        ([-100.0, 100.0], ("drive",), None, r"-100.0 N·m; allowed finite >= 0"),
+        ([0.0], ("drive",), None, r"torques = \[0.0\] N·m; allowed: at least one level > 0"),
+        (
+            [0.0, 100.0],
+            ("drive", "coast"),
+            _FORWARD_ONLY,
+            r"forward_only.toml: no \[reverse\] rows, needed for the coast flank",
+        ),
+        (
+            [0.0, 500.0],
+            ("drive",),
+            _FORWARD_ONLY,
+            r"forward_only.toml \[forward\]: torque 500\S* N·m is outside the table's range "
+            r"\[0, 200\] N·m",
+        ),
+    ],
+)
+def test_bad_torques_and_uncovered_misalignment_fail_before_any_geometry_or_fe(
+    no_fe, torques, flanks, misalignment, message
+):
+    with pytest.raises(SpecError, match=message):
+        build_mesh_table(
+            GEARSET, torques, flanks=flanks, misalignment=misalignment, settings=SETTINGS
+        )
+
+
+def test_cli_rejects_one_torque_and_a_file_without_reverse_rows_before_any_fe(no_fe, tmp_path):
+    import argparse
+
+    from drivetrain.cli_tables import register
+
+    parser = argparse.ArgumentParser()
+    register(parser.add_subparsers(dest="command"))
+    out = ["--out", str(tmp_path / "t.nc"), "--quiet"]
+    args = parser.parse_args(["tables", GEARSET, "--torques", "100", *out])
+    with pytest.raises(SpecError, match=r"--torques = \[100.0\] N·m: 1 level; allowed: at least 2"):
+        args.func(args)
+    path = tmp_path / "forward.toml"
+    path.write_text(
+        "[forward]\ntorque_Nm = [100.0, 500.0]\n" + "".join(f"{k} = [1.0, 5.0]\n" for k in _KEYS)
+    )
+    args = parser.parse_args(
+        ["tables", GEARSET, "--torques", "0", "500", "--misalignment", str(path), *out]
+    )
+    with pytest.raises(
+        SpecError,
+        match=r"--misalignment: .*forward.toml: no \[reverse\] rows, needed for the coast",
+    ):
+        args.func(args)
+
+
+def test_contact_ellipse_is_hertz_when_convex_and_a_flagged_line_contact_otherwise():
+    """A loaded pair whose smaller principal relative curvature is not positive closes no
+    Hertz ellipse: flagged line contact with Hertz's line-contact half width over its loaded
+    length, instead of semi_axis_a = inf, semi_axis_b = NaN in the table."""
+    e_reduced = reduced_modulus(210e9, 0.3, 210e9, 0.3)
+    force, radius, length = 2000.0, 0.01, 0.008
+    # nearly circular contact: Johnson's a = b = (3 W R / (2 E'))^(1/3) with E' = 2 E*
+    ellipse = contact_ellipse(force, [1.0 / radius, 1.0001 / radius], e_reduced, length)
+    expected = (3.0 * force * radius / (2.0 * e_reduced)) ** (1.0 / 3.0)
+    assert ellipse.semi_axis_a == pytest.approx(expected, rel=1e-3)
+    assert ellipse.semi_axis_b == pytest.approx(expected, rel=1e-3)
+    assert not ellipse.line_contact and ellipse.rx < ellipse.ry
+    # saddle or flat along the contact line: Johnson eq. 4.43, b = sqrt(4 w' R / (pi E*))
+    for low in (-0.0947, 0.0):
+        line = contact_ellipse(force, [86.5, low], e_reduced, length)
+        assert line.line_contact and line.ry == math.inf
+        assert line.rx == pytest.approx(1 / 86.5)
+        assert line.semi_axis_a == pytest.approx(0.5 * length)
+        star = e_reduced / 2.0
+        width = math.sqrt(4.0 * force / length / 86.5 / (math.pi * star))
+        assert line.semi_axis_b == pytest.approx(width, rel=1e-12)
+    where = "coast flank, 500 N·m, pinion angle 3.0000 deg, pair +1"
+    for curvatures in ([-0.5, -80.0], [math.nan, 80.0]):
+        with pytest.raises(GeometryError, match=re.escape(f"{where}: principal relative")):
+            contact_ellipse(force, curvatures, e_reduced, length, where=where)
+
+
+def test_pairs_without_a_hertz_ellipse_are_flagged_with_finite_semi_axes(built):
+    """The unrelieved 13x36 set loads a pair with a slightly saddle-shaped relative
+    curvature (drive flank, 500 N·m, pair +2 at 10.38 deg): flagged line contact with
+    finite, positive semi-axes; every loaded pair has them, no NaN."""
+    _, result, caught = built
+    ds = result.table.dataset
+    assert ds.line_contact.values.any()
+    loaded = ds.load_share.values > 0.0
+    for name in ("semi_axis_a", "semi_axis_b", "rx"):
+        values = ds[name].values[loaded]
+        assert np.all(np.isfinite(values) & (values > 0.0)), name
+    line_pair = loaded & np.isinf(ds.ry.values)
+    np.testing.assert_array_equal(line_pair.any(axis=-1), ds.line_contact.values == 1.0)
+    messages = [str(w.message) for w in caught if issubclass(w.category, LineContactWarning)]
+    assert any(m.startswith("drive flank: line contact") for m in messages)
+
+
+def test_coast_stiffness_per_face_width_is_along_the_coast_flanks_own_line_of_action(built):
+    """The table's k is along the drive mean point's line of action (λ_p) on both flanks, so
+    k λ_p² is each flank's torsional stiffness; the summary's stiffness per face width on the
+    coast flank is k (λ_p/r_c)² with r_c the coast mean point's rotation radius (19.96 mm
+    against λ_p = 21.35 mm on the 13x36 set: 14 % above k/b_eff)."""
+    geometry, result, _ = built
+    asm = geometry.assembly
+    axis = asm.pinion_omega / np.linalg.norm(asm.pinion_omega)
+    radius = {}
+    for flank, sign in (("drive", 1), ("coast", -1)):
+        fp = geometry.flank(flank)  # pinion normal = -gear mean normal
+        radius[flank] = sign * np.cross(fp.mean_point - asm.pinion_origin, -fp.mean_normal) @ axis
+    table = result.table
+    assert table.lambda_p == pytest.approx(radius["drive"], rel=1e-12)
+    assert table.dataset.attrs["coast_rotation_radius_m"] == pytest.approx(
+        radius["coast"], rel=1e-12
+    )
+    assert (table.lambda_p / radius["coast"]) ** 2 == pytest.approx(1.144, abs=2e-3)
+    b_eff = table.dataset.attrs["effective_face_width_m"]
+    for flank in ("drive", "coast"):
+        rows = result.summary["flanks"][flank]
+        k = table.dataset.mesh_stiffness.sel(flank=flank).mean("angle").values
+        own = k * (table.lambda_p / radius[flank]) ** 2 / b_eff * 1e-9
+        reported = [row["stiffness_per_face_width_N_per_mm_um"] for row in rows]
+        np.testing.assert_allclose(reported, own, rtol=1e-12)
+    assert result.summary["rotation_radius_m"]["coast"] == pytest.approx(radius["coast"])
+
+
 def test_torque_of_the_wrong_sign_for_the_flank_is_rejected(built):
     model = built[1].models["drive"]
     with pytest.raises(
@@ -197,6 +409,7 @@ def _shift_to_toe(built, flank):
     table = seed000_table1(1000.0)  # 100 % load = the top of the 13x36 tables
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", EdgeContactWarning)
+        warnings.simplefilter("ignore", LineContactWarning)
         moved = compute_flank(model, [NOMINAL], misalignment=table)
     aligned = result.flanks[flank]
     t = list(aligned.torque).index(NOMINAL)
@@ -284,7 +497,7 @@ def test_quasi_static_dynamic_run_reproduces_the_computed_loaded_te(built):
     assert np.max(np.abs(error)) < 0.01 * np.mean(np.abs(expected))
 
 
-def test_cli_writes_the_table_and_its_summary(built, tmp_path, monkeypatch):
+def test_cli_writes_the_table_its_summary_and_the_plots(built, tmp_path, monkeypatch):
     import argparse
 
     from drivetrain.cli_tables import register
@@ -324,3 +537,9 @@ def test_cli_writes_the_table_and_its_summary(built, tmp_path, monkeypatch):
     ):
         assert all(math.isfinite(row[key]) and row[key] >= 0 for row in rows), key
     assert out.is_file()
+    names = ("te", "stiffness", "load_share", "pattern", "pressure")
+    plots = [out.parent / f"{name}_drive.png" for name in names]
+    assert summary["plots"] == [str(path) for path in plots]
+    for path in plots:
+        data = path.read_bytes()
+        assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 5000, path.name
