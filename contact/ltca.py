@@ -90,7 +90,9 @@ def moment_arm(points, directions, axis_point, axis_direction) -> np.ndarray:
     d the unit sliding velocity of the pinion relative to the gear, it is the
     friction arm s_i: the friction force on the pinion, −μF d, has moment
     −μF s_i, so the driving torque balances Σ F_i (r_i + μ s_i) (seed 000,
-    FLTCA equilibrium).
+    FLTCA equilibrium). On the coast flank in overrun (the gear driving the
+    pinion forward) the tables pass s_i with the flank's sign
+    (:func:`contact.tables_builder.sliding_friction_arm`).
     """
     a = np.asarray(axis_direction, float)
     a = a / np.linalg.norm(a)

@@ -1073,6 +1073,7 @@ def contact_second_order(
         ``pinion_path_velocity``, ``gear_path_velocity`` [m/rad of pinion]:
         velocity of the contact point over each flank; ``m21_prime`` [1/rad]:
         ``d^2 TE / d phi1^2`` (TE in gear rad); ``semi_major``, ``semi_minor`` [m]
+        (``inf`` along a relative curvature that is not positive)
         and ``major_direction`` of the contact ellipse; ``relative_curvatures``
         [1/m].
 
@@ -1113,11 +1114,18 @@ def contact_second_order(
         pinion_path_velocity=v1,
         gear_path_velocity=v1 + v12,
         m21_prime=float(m21p),
-        semi_major=float(np.sqrt(2.0 * elastic_approach / lam[0])),
-        semi_minor=float(np.sqrt(2.0 * elastic_approach / lam[1])),
+        semi_major=_ellipse_semi_axis(elastic_approach, lam[0]),
+        semi_minor=_ellipse_semi_axis(elastic_approach, lam[1]),
         major_direction=basis.T @ vec[:, 0],
         relative_curvatures=lam,
     )
+
+
+def _ellipse_semi_axis(elastic_approach: float, curvature: float) -> float:
+    """Semi-axis [m] ``sqrt(2 δ / λ)`` of the unloaded contact ellipse; ``inf`` where
+    the relative curvature ``λ`` [1/m] is not positive (the surfaces touch along a
+    line, or part, in that direction)."""
+    return float(np.sqrt(2.0 * elastic_approach / curvature)) if curvature > 0.0 else math.inf
 
 
 def gear_path_angle(point, gear_normal, direction, pitch_angle) -> float:

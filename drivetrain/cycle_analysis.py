@@ -881,6 +881,8 @@ def plot_driving_parts(parts, finding=None, figsize=None):
             f"over all parts: {_verdict(statement['holds'])}",
             f"against the seed's other side: {_verdict(statement['contrast_holds'])}",
         ]
+        if "holds_in_gear" in statement:
+            lines.append(f"in gear (gear changes left out): {_verdict(statement['holds_in_gear'])}")
         if key == "mesh_efficiency" and "efficiency_urban_below_extra_urban" in finding:
             verdict = _verdict(finding["efficiency_urban_below_extra_urban"]["holds"])
             lines.append(f"urban below extra-urban in each cycle: {verdict}")

@@ -521,3 +521,12 @@ def test_blade_without_edge_radius_has_no_fillet_surface(geo):
         ("pinion", "coast"),
         ("gear", "coast"),
     }
+
+
+def test_unloaded_ellipse_semi_axis_is_infinite_without_positive_relative_curvature():
+    from contact.surfaces import _ellipse_semi_axis
+
+    # Hertz approach of two surfaces: a = sqrt(2 δ / λ) (Litvin & Fuentes 9.2)
+    assert _ellipse_semi_axis(6.35e-6, 50.0) == pytest.approx(math.sqrt(2 * 6.35e-6 / 50.0))
+    assert _ellipse_semi_axis(6.35e-6, 0.0) == math.inf
+    assert _ellipse_semi_axis(6.35e-6, -0.09) == math.inf
