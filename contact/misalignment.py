@@ -490,6 +490,7 @@ def read_misalignment_table(path, *, full_load_torque: float | None = None) -> M
     where = str(path)
     if not path.is_file():
         raise MisalignmentError(f"{where}: misalignment file not found")
+    given = _full_load(full_load_torque, f"{where}: the full_load_torque argument")
     if path.suffix.lower() == ".toml":
         try:
             data = tomllib.loads(path.read_text(encoding="utf-8-sig"))
@@ -503,6 +504,12 @@ def read_misalignment_table(path, *, full_load_torque: float | None = None) -> M
             full_load_torque = to_si(
                 _full_load(data.pop(key), f"{where} key {key!r}", unit), unit, "torque", where=where
             )
+            if given is not None and not math.isclose(given, full_load_torque, rel_tol=1e-9):
+                raise MisalignmentError(
+                    f"{where}: {key} gives a full-load torque of {_shown(full_load_torque)} N·m "
+                    f"and the full_load_torque argument (--full-load-torque) "
+                    f"{_shown(given)} N·m; give one of them"
+                )
         for key, value in data.items():
             if key not in DIRECTIONS:
                 raise _unknown(

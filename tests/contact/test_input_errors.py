@@ -147,3 +147,20 @@ def test_cli_tables_reports_a_bad_misalignment_file(tmp_path, capsys):
     args = ["tables", "mohammadpour2014_13x36", "--angles", "4", "--torques", "50", "200"]
     assert main([*args, "--misalignment", str(path), "--out", str(tmp_path / "t.nc")]) == 2
     assert f"{path}: forward = 3: must be a table" in capsys.readouterr().err
+
+
+def test_full_load_torque_given_twice_or_negative_is_an_error(tmp_path):
+    path = tmp_path / "m.toml"
+    path.write_text(
+        "full_load_torque_Nm = 600.0\n"
+        "[forward]\nload_percent = [50, 100]\ndelta_e_um = [-10, -20]\n"
+        "delta_p_um = [10, 20]\ndelta_g_um = [-1, -2]\ndelta_sigma_urad = [1, 2]\n"
+    )
+    assert read_misalignment_table(path).at(300.0, "drive").delta_e == pytest.approx(-10e-6)
+    assert read_misalignment_table(path, full_load_torque=600.0).at(
+        600.0, "drive"
+    ).delta_e == pytest.approx(-20e-6)
+    with pytest.raises(MisalignmentError, match=r"600 N·m and the full_load_torque argument"):
+        read_misalignment_table(path, full_load_torque=500.0)
+    with pytest.raises(MisalignmentError, match=r"full_load_torque argument.*-5.*finite > 0"):
+        read_misalignment_table(path, full_load_torque=-5.0)
