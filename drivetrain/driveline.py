@@ -540,6 +540,7 @@ class DrivelineModel(TableSlices, StopRequests):
         self._inputs = DrivelineInputs()
         self._friction = None
         self._friction_point = (0.0, 0.0)
+        self._friction_flank = 0
         self._flanks: list = []
         self._torque_level = 0.0
         self._filtered_torque = 0.0
@@ -724,16 +725,18 @@ class DrivelineModel(TableSlices, StopRequests):
             self._friction = None
             return
         point = (abs(torque), abs(pinion_speed))
+        flank = 0 if torque >= 0.0 else 1  # the loaded flank: drive, coast
         last = self._friction_point
         if (
             self._friction is not None
+            and flank == self._friction_flank
             and abs(point[0] - last[0]) <= 0.01 * last[0] + 0.5
             and abs(point[1] - last[1]) <= 0.01 * last[1] + 0.1
         ):
             return
-        self._friction_point = point
+        self._friction_point, self._friction_flank = point, flank
         eps = float(self._loss_map.loss_fraction(torque, pinion_speed))
-        arm = float(np.mean(self._flanks[0].friction_arm))
+        arm = float(np.mean(self._flanks[flank].friction_arm))
         mu = float(effective_friction_coefficient(eps, self.params.lambda_p, arm))
         self._friction = ConstantFriction(mu)
 
@@ -1034,6 +1037,7 @@ class DrivelineModel(TableSlices, StopRequests):
             "torque_level": self._torque_level,
             "friction_coefficient": None if self._friction is None else self._friction.coefficient,
             "friction_point": list(self._friction_point),
+            "friction_flank": self._friction_flank,
             "filtered_torque": self._filtered_torque,
             "last_update": self._last_update,
             "table_refresh_work": self.table_refresh_work,
@@ -1063,6 +1067,7 @@ class DrivelineModel(TableSlices, StopRequests):
         mu = state["friction_coefficient"]
         self._friction = None if mu is None else ConstantFriction(mu)
         self._friction_point = tuple(state["friction_point"])
+        self._friction_flank = int(state.get("friction_flank", 0))
         self._flanks[:] = []
         self._refresh_slices(float(state["torque_level"]), None)
         self._log[:] = [(self._time, tuple(self._held), tuple(self._flanks), self._friction)]
@@ -1699,6 +1704,7 @@ class DrivelineSimulation:
             mesh_table.pinion_teeth,
             mesh_table.gear_teeth,
             mesh_table.lambda_p,
+            coast_lambda_p=mesh_table.dataset.attrs.get("coast_rotation_radius_m"),
         )
         self.settings = DrivelineSettings(
             max_step=solver.step,

@@ -29,7 +29,10 @@ without a ``[model.mesh_friction]`` table the constant coefficient
 coefficient model, lubricant, oil temperature and roughness named there over
 the mean-point kinematics of its blank data
 (:func:`contact.tribology.hypoid_mean_point_kinematics`), the same inputs as
-the driveline's loss map (:func:`drivetrain.quasistatic.mesh_loss_map`).
+the driveline's loss map (:func:`drivetrain.quasistatic.mesh_loss_map`). Each
+flank has its own kinematics (its generated pressure angle) and rotation
+radius: a positive held pinion torque loads the drive flank, a negative one
+the coast flank (overrun; docs/architecture.md, sign conventions).
 
 Cost
 ----
@@ -53,10 +56,11 @@ References
 
 from __future__ import annotations
 
+import difflib
 import math
 import re
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -78,10 +82,13 @@ from contact.tribology import FrictionModel as MeshFrictionModel
 from drivetrain.torsional import ConstantFriction, ModelParameterError
 
 __all__ = [
+    "FLANKS",
     "FrictionMoments",
     "LubricatedFriction",
     "coefficient_model",
+    "flank_rotation_radius",
     "hypoid_blank",
+    "loaded_flank",
     "lubricated_friction",
     "scenario_friction",
     "steady_inefficiency",
@@ -95,10 +102,22 @@ REFRESH_TOLERANCE = 0.01
 MINIMUM_FORCE = 100.0
 #: Pinion speed [rad/s] below which the friction is evaluated at this speed.
 MINIMUM_SPEED = 1.0
+#: Flank names (the MeshTable's ``flank`` coordinate).
+FLANKS = ("drive", "coast")
 
 
-def steady_inefficiency(pinion_arm, gear_arm, lambda_p, gear_ratio):
-    """Inefficiency ε = P_f/(T_p ω_p) of the torsional mesh in steady rotation [-].
+def _check_flank(where: str, flank: str) -> None:
+    """Raise ModelParameterError for a flank name not in :data:`FLANKS`."""
+    if flank not in FLANKS:
+        close = difflib.get_close_matches(str(flank), FLANKS, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ModelParameterError(
+            f"{where}: flank = {flank!r}; available: {', '.join(FLANKS)}{hint}"
+        )
+
+
+def steady_inefficiency(pinion_arm, gear_arm, lambda_p, gear_ratio, flank_sign=1.0):
+    """Inefficiency ε = P_f/(|T_p| ω_p) of the torsional mesh in steady rotation [-].
 
     Parameters
     ----------
@@ -109,19 +128,35 @@ def steady_inefficiency(pinion_arm, gear_arm, lambda_p, gear_ratio):
         Directional rotation radius of the pinion.
     gear_ratio : float [-]
         N_g/N_p (ω_g = ω_p/gear_ratio).
+    flank_sign : float [-]
+        s = +1 on the drive flank (T_p > 0), −1 on the coast flank.
 
     Returns
     -------
     float or array [-]
-        ``(m_p − m_g/i)/(λ_p + m_p)``.
+        ``(m_p − m_g/i)/(λ_p + s m_p)``.
 
     Notes
     -----
-    Steady pinion (docs/architecture.md): ``0 = T_p − λ_p F − m_p F``, so
-    ``F = T_p/(λ_p + m_p)``; the friction power ``F (m_p ω_p − m_g ω_g)``
-    over ``T_p ω_p`` is the inefficiency of seed 003 (Fig. 11 text) [1]_.
+    Steady forward rotation (docs/architecture.md): ``0 = T_p − λ_p F − m_p |F|``
+    with ``F = s|F|``, ``T_p = s|T_p|``, so ``|T_p| = |F| (λ_p + s m_p)``; the
+    friction power ``|F| (m_p ω_p − m_g ω_g)`` over ``|T_p| ω_p`` is the
+    inefficiency of seed 003 (Fig. 11 text) [1]_. On the coast flank the
+    pinion's friction moment adds to its braking torque.
     """
-    return (pinion_arm - gear_arm / gear_ratio) / (lambda_p + pinion_arm)
+    return (pinion_arm - gear_arm / gear_ratio) / (lambda_p + flank_sign * pinion_arm)
+
+
+def loaded_flank(pinion_torque: float) -> str:
+    """Flank a mean pinion torque [N·m] loads: ``"drive"`` for T_p >= 0, else ``"coast"``.
+
+    Notes
+    -----
+    The steady mesh force ``F = T_p/λ_p`` is positive on the drive flank and
+    negative on the coast flank (docs/architecture.md, sign conventions of
+    the torsional mesh), whatever the sense of rotation.
+    """
+    return "drive" if pinion_torque >= 0.0 else "coast"
 
 
 @dataclass(frozen=True, slots=True)
@@ -135,12 +170,16 @@ class FrictionMoments:
     gear_arm : float [m]
         m_g: gear friction torque per unit normal force, mesh-period mean.
     coefficient : float [-]
-        Effective μ = P_f/(F Σ_j s_j |v_sj|): the coefficient that, on every
-        pair, dissipates the same power (0 without friction).
+        Effective μ = P_f/(W Σ_j s_j |v_sj|) at the flank's physical normal
+        force W: the coefficient that, on every pair, dissipates the same
+        power (0 without friction).
     normal_force : float [N]
-        Normal mesh force of the evaluation.
+        Mesh force of the evaluation in the torsional model's convention,
+        ``|T_p|/λ_p`` (the arms are per unit of it).
     pinion_speed : float [rad/s]
         Pinion speed of the evaluation (the gear at ω_p·N_p/N_g).
+    flank : str
+        ``"drive"`` or ``"coast"``: the flank whose kinematics gave the arms.
 
     Notes
     -----
@@ -157,6 +196,7 @@ class FrictionMoments:
     coefficient: float
     normal_force: float
     pinion_speed: float
+    flank: str = "drive"
 
     def torques(self, force, omega_p, omega_g, friction_arm):
         """Friction torques ``(T_fp, T_fg)`` [N·m] at a mesh force [N] and speeds [rad/s]."""
@@ -181,18 +221,24 @@ class LubricatedFriction:
         E.g. :class:`contact.tribology.LubricatedMeshFriction` or
         :class:`contact.tribology.NoFriction`.
     pairs : contact.tribology.PairKinematics
-        Arrays of shape (angle, pair) over one mesh period on a uniform grid,
-        with friction arms.
+        Drive-flank kinematics: arrays of shape (angle, pair) over one mesh
+        period on a uniform grid, with friction arms.
     lambda_p : float [m]
-        Pinion rotation radius of the torsional model: the normal force of a
-        pinion torque is ``|T_p|/λ_p``.
+        Pinion rotation radius of the torsional model (the mesh table's, at
+        the drive flank's mean point): its mesh force of a pinion torque is
+        ``|T_p|/λ_p`` on either flank.
     gear_ratio : float [-]
         N_g/N_p.
+    coast_pairs : contact.tribology.PairKinematics
+        Coast-flank kinematics, as ``pairs``.
+    coast_lambda_p : float [m]
+        Pinion rotation radius at the coast flank's mean point: the physical
+        normal force of a negative pinion torque is ``|T_p|/λ_c``.
     tolerance : float [-]
         Relative change of the normal force or the pinion speed that triggers
         a new evaluation.
     minimum_force : float [N]
-        The evaluation uses at least this normal force.
+        The evaluation uses at least this mesh force.
     minimum_speed : float [rad/s]
         The evaluation uses at least this pinion speed.
     description : str
@@ -200,31 +246,36 @@ class LubricatedFriction:
 
     Notes
     -----
-    An evaluation (:meth:`moments`) at normal force F and pinion speed ω_p
-    calls ``mesh_friction(F, ω_p, ω_p/i, pairs)`` once over all angles and
-    pairs; its torques summed over the n angles give the mesh-period means
-    ``m_p = −ΣT_fp/(n F)`` and ``m_g = ΣT_fg/(n F)``. The refresh uses the
-    held mean pinion torque (no engine ripple) and the frictionless normal
-    force ``|T_p|/λ_p``; the friction moment on the pinion makes the real
-    force smaller by m_p/λ_p (about 4 % with μ = 0.035), which moves μ by
-    well under 1 % (μ depends weakly on load). μ and the arms are evaluated
-    at the speed magnitude; the direction of the torques follows the
-    sliding at every step.
+    An evaluation (:meth:`moments`) on flank k with rotation radius λ_k
+    (λ_p on the drive flank, λ_c on the coast flank) at the model's mesh
+    force F and pinion speed ω_p calls the tribology model once over all
+    angles and pairs of that flank at the physical normal force
+    ``W = F λ_p/λ_k`` (:meth:`moments`, Notes). The refresh uses the held
+    mean pinion torque (no engine ripple), its sign for the flank
+    (:func:`loaded_flank`) and the frictionless force ``|T_p|/λ_p``; the
+    friction moment on the pinion changes the real force by m_p/λ_p (about
+    4 % with μ = 0.035), which moves μ by well under 1 % (μ depends weakly
+    on load). μ and the arms are evaluated at the speed magnitude; the
+    direction of the torques follows the sliding at every step. The coast
+    flank's contact runs along its path in the opposite order (the gear
+    drives); the mesh-period means do not depend on that order.
     """
 
     mesh_friction: MeshFrictionModel = field(repr=False)
     pairs: PairKinematics = field(repr=False)
     lambda_p: float = field(repr=False)
     gear_ratio: float = field(repr=False)
+    coast_pairs: PairKinematics = field(repr=False)
+    coast_lambda_p: float = field(repr=False)
     tolerance: float = field(default=REFRESH_TOLERANCE, repr=False)
     minimum_force: float = field(default=MINIMUM_FORCE, repr=False)
     minimum_speed: float = field(default=MINIMUM_SPEED, repr=False)
     description: str = ""
-    _sliding: float = field(init=False, repr=False)
+    _sliding: dict = field(init=False, repr=False)
     _reported: set = field(init=False, repr=False, default_factory=set)
 
     def __post_init__(self):
-        for name in ("lambda_p", "gear_ratio", "minimum_force", "minimum_speed"):
+        for name in ("lambda_p", "coast_lambda_p", "gear_ratio", "minimum_force", "minimum_speed"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise ModelParameterError(f"LubricatedFriction: {name} = {value!r}; must be > 0")
@@ -232,57 +283,96 @@ class LubricatedFriction:
             raise ModelParameterError(
                 f"LubricatedFriction: tolerance = {self.tolerance!r}; must be >= 0"
             )
-        share = np.asarray(self.pairs.load_share, dtype=float)
-        if share.ndim != 2:
-            raise ModelParameterError(
-                f"LubricatedFriction: pair kinematics must have shape (angle, pair), "
-                f"got load_share of shape {share.shape}"
-            )
-        if self.pairs.pinion_friction_arm is None or self.pairs.gear_friction_arm is None:
-            raise ModelParameterError(
-                "LubricatedFriction: the pair kinematics carry no friction arms "
-                "(pinion_friction_arm, gear_friction_arm)"
-            )
-        sliding = np.abs(np.asarray(self.pairs.sliding_velocity, dtype=float))
-        weighted = np.where(share > 0.0, share * np.where(share > 0.0, sliding, 0.0), 0.0)
-        object.__setattr__(self, "_sliding", float(weighted.sum(axis=1).mean()))
+        sliding = {}
+        for flank in FLANKS:
+            pairs, _ = self.flank_kinematics(flank)
+            share = np.asarray(pairs.load_share, dtype=float)
+            if share.ndim != 2:
+                raise ModelParameterError(
+                    f"LubricatedFriction: {flank} pair kinematics must have shape (angle, pair), "
+                    f"got load_share of shape {share.shape}"
+                )
+            if pairs.pinion_friction_arm is None or pairs.gear_friction_arm is None:
+                raise ModelParameterError(
+                    f"LubricatedFriction: the {flank} pair kinematics carry no friction arms "
+                    "(pinion_friction_arm, gear_friction_arm)"
+                )
+            speed = np.abs(np.asarray(pairs.sliding_velocity, dtype=float))
+            weighted = np.where(share > 0.0, share * np.where(share > 0.0, speed, 0.0), 0.0)
+            sliding[flank] = float(weighted.sum(axis=1).mean())
+        object.__setattr__(self, "_sliding", sliding)
 
     def __repr__(self) -> str:
         return f"LubricatedFriction({self.description!r})"
 
-    def moments(self, normal_force: float, pinion_speed: float) -> FrictionMoments:
+    def flank_kinematics(self, flank: str) -> tuple[PairKinematics, float]:
+        """Pair kinematics and pinion rotation radius [m] of ``"drive"`` or ``"coast"``."""
+        _check_flank("LubricatedFriction", flank)
+        if flank == "drive":
+            return self.pairs, self.lambda_p
+        return self.coast_pairs, self.coast_lambda_p
+
+    def moments(
+        self, normal_force: float, pinion_speed: float, flank: str = "drive"
+    ) -> FrictionMoments:
         """Mesh-period mean friction moment arms at one operating point.
 
         Parameters
         ----------
         normal_force : float [N]
-            > 0.
+            > 0: the torsional model's mesh force ``|T_p|/λ_p``.
         pinion_speed : float [rad/s]
             > 0 (the gear turns at ``pinion_speed/gear_ratio``).
+        flank : str
+            ``"drive"`` or ``"coast"``.
 
         Returns
         -------
         FrictionMoments
+
+        Notes
+        -----
+        The torsional model applies ``T_fp = −|F| m_p``, ``T_fg = +|F| m_g``
+        (forward sliding) with its mesh force ``|F| = |T_p|/λ_p``, while the
+        flank carries the physical normal force ``W = |T_p|/λ_k = |F| λ_p/λ_k``.
+        The tribology model at W over the n angles of the flank's kinematics
+        gives the summed torques ΣT_fp(W), ΣT_fg(W) and power ΣP(W) =
+        −(ΣT_fp ω_p + ΣT_fg ω_g) (seed 003 eqs. 14–16 [1]_). Equating the
+        model's torques with the physical mesh-period means,
+        ``−|F| m_p = ΣT_fp(W)/n``, gives
+
+            m_p = −ΣT_fp(W)/(n |F|) = (λ_p/λ_k)·(−ΣT_fp(W)/(n W)),
+            m_g = +ΣT_fg(W)/(n |F|),
+
+        the physical arms per unit physical force (μ times the lumped arm)
+        scaled by λ_p/λ_k; the model's friction power is then
+        ``|F| |m_p ω_p − m_g ω_g| = ΣP(W)/n``, the tribology model's. On the
+        drive flank λ_k = λ_p and the scale is 1. The effective coefficient
+        is ``ΣP(W)/(n W ω_p Σ_j s_j |v_sj|)`` at the physical force.
         """
         for name, value in (("normal_force", normal_force), ("pinion_speed", pinion_speed)):
             if not (math.isfinite(value) and value > 0.0):
                 raise ModelParameterError(
                     f"LubricatedFriction.moments: {name} = {value!r}; must be > 0"
                 )
+        pairs, radius = self.flank_kinematics(flank)
+        load = normal_force * (self.lambda_p / radius)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             mesh = self.mesh_friction.mesh_friction(
-                normal_force, pinion_speed, pinion_speed / self.gear_ratio, self.pairs
+                load, pinion_speed, pinion_speed / self.gear_ratio, pairs
             )
         self._report(caught)
-        per_force = normal_force * np.shape(self.pairs.load_share)[0]
-        slid = per_force * pinion_speed * self._sliding
+        n_angles = np.shape(pairs.load_share)[0]
+        per_force = normal_force * n_angles
+        slid = load * n_angles * pinion_speed * self._sliding[flank]
         return FrictionMoments(
             pinion_arm=-mesh.pinion_torque / per_force,
             gear_arm=mesh.gear_torque / per_force,
             coefficient=mesh.power / slid if slid > 0.0 else 0.0,
             normal_force=float(normal_force),
             pinion_speed=float(pinion_speed),
+            flank=flank,
         )
 
     def _report(self, caught) -> None:
@@ -302,9 +392,9 @@ class LubricatedFriction:
                 warnings.warn(message, record.category, stacklevel=4)
 
     def _operating_point(self, pinion_torque: float, pinion_speed: float):
-        """Normal force [N] and pinion speed [rad/s] of an evaluation (floored)."""
+        """Mesh force [N], pinion speed [rad/s] (floored) and flank of an evaluation."""
         force = max(abs(pinion_torque) / self.lambda_p, self.minimum_force)
-        return force, max(abs(pinion_speed), self.minimum_speed)
+        return force, max(abs(pinion_speed), self.minimum_speed), loaded_flank(pinion_torque)
 
     def refresh(self, current, inputs, state) -> FrictionMoments:
         """The per-step hook for the held inputs and the state (``RefreshedFriction``).
@@ -312,9 +402,9 @@ class LubricatedFriction:
         Parameters
         ----------
         current : FrictionMoments or None
-            Hook in effect; returned unchanged while the normal force of the
-            held mean pinion torque and the pinion speed stay within
-            :attr:`tolerance` of its operating point.
+            Hook in effect; returned unchanged while the held mean pinion
+            torque loads the same flank and its mesh force and the pinion
+            speed stay within :attr:`tolerance` of its operating point.
         inputs : drivetrain.torsional.TorsionalInputs
         state : drivetrain.torsional.TorsionalState
 
@@ -322,23 +412,23 @@ class LubricatedFriction:
         -------
         FrictionMoments
         """
-        force, speed = self._operating_point(inputs.pinion_torque, state.omega_p)
-        if current is not None:
+        force, speed, flank = self._operating_point(inputs.pinion_torque, state.omega_p)
+        if current is not None and current.flank == flank:
             tol = self.tolerance
             if (
                 abs(force - current.normal_force) <= tol * current.normal_force
                 and abs(speed - current.pinion_speed) <= tol * current.pinion_speed
             ):
                 return current
-        return self.moments(force, speed)
+        return self.moments(force, speed, flank)
 
     def inefficiency(self, pinion_torque, pinion_speed) -> np.ndarray:
-        """Quasi-static inefficiency ε = P_f/(T_p ω_p) of the torsional model [-].
+        """Quasi-static inefficiency ε = P_f/(|T_p| ω_p) of the torsional model [-].
 
         Parameters
         ----------
         pinion_torque : array_like [N·m]
-            Mean pinion torques.
+            Mean pinion torques (negative: coast flank).
         pinion_speed : array_like [rad/s]
             Pinion speeds (broadcast with ``pinion_torque``).
 
@@ -355,7 +445,11 @@ class LubricatedFriction:
         for index in np.ndindex(torque.shape):
             m = self.moments(*self._operating_point(torque[index], speed[index]))
             out[index] = steady_inefficiency(
-                m.pinion_arm, m.gear_arm, self.lambda_p, self.gear_ratio
+                m.pinion_arm,
+                m.gear_arm,
+                self.lambda_p,
+                self.gear_ratio,
+                flank_sign=1.0 if m.flank == "drive" else -1.0,
             )
         return out
 
@@ -387,16 +481,21 @@ def coefficient_model(name: str, friction_coefficient: float):
     return _COEFFICIENT_MODELS[name]()
 
 
-def hypoid_blank(spec, pinion_teeth: int, gear_teeth: int) -> HypoidMeanPoint:
-    """Mean-point blank data of a ``[model.mesh_friction]`` spec.
+def hypoid_blank(spec, pinion_teeth: int, gear_teeth: int, flank: str = "drive") -> HypoidMeanPoint:
+    """Mean-point blank data of one flank of a ``[model.mesh_friction]`` spec.
 
     Parameters
     ----------
     spec : scenarios.scenario.MeshFrictionSpec
     pinion_teeth, gear_teeth : int
         From the mesh table.
+    flank : str
+        ``"drive"`` (``normal_pressure_angle``) or ``"coast"``
+        (``coast_normal_pressure_angle``); the flanks differ only in their
+        generated pressure angle.
     """
-    return HypoidMeanPoint(
+    _check_flank("hypoid_blank", flank)
+    drive = HypoidMeanPoint(
         pinion_teeth=pinion_teeth,
         gear_teeth=gear_teeth,
         pinion_mean_radius=spec.pinion_mean_radius,
@@ -408,12 +507,62 @@ def hypoid_blank(spec, pinion_teeth: int, gear_teeth: int) -> HypoidMeanPoint:
         profile_contact_ratio=spec.profile_contact_ratio,
         total_contact_ratio=spec.total_contact_ratio,
     )
+    if flank == "drive":
+        return drive
+    return replace(drive, normal_pressure_angle=spec.coast_normal_pressure_angle)
 
 
 #: Largest relative difference between the blank's and the mesh table's λ_p: a
 #: computed table takes λ_p at its loaded mean contact, 0.2 % from the blank
 #: estimate r_mp·cos α·cos ψ on the 13x36 set; another gear set differs by more.
 LAMBDA_TOLERANCE = 5e-3
+
+
+def flank_rotation_radius(blank: HypoidMeanPoint, table, flank: str) -> float:
+    """Pinion rotation radius [m] of one flank's mean point, checked against the mesh table.
+
+    Parameters
+    ----------
+    blank : contact.tribology.HypoidMeanPoint
+        The flank's blank data (:func:`hypoid_blank`).
+    table : contact.meshtable.MeshTable
+        ``lambda_p`` (drive flank) and, when present, the attribute
+        ``coast_rotation_radius_m`` (coast flank).
+    flank : str
+        ``"drive"`` or ``"coast"``.
+
+    Returns
+    -------
+    float [m]
+        The table's radius of the flank; on the coast flank of a table
+        without ``coast_rotation_radius_m`` the blank's estimate
+        ``r_p cos α_n cos ψ_p`` (not checked).
+
+    Raises
+    ------
+    ModelParameterError
+        The blank's radius differs from the table's by more than
+        :data:`LAMBDA_TOLERANCE` (blank of another gear set).
+    """
+    _check_flank("flank_rotation_radius", flank)
+    if flank == "drive":
+        key, radius = "lambda_p", table.lambda_p
+    else:
+        key = "coast_rotation_radius_m"
+        radius = table.dataset.attrs.get(key)
+        if radius is None:
+            return float(blank.pinion_rotation_radius)
+        radius = float(radius)
+    if abs(blank.pinion_rotation_radius / radius - 1.0) > LAMBDA_TOLERANCE:
+        angle = "" if flank == "drive" else "coast_"
+        raise ModelParameterError(
+            f"[model.mesh_friction]: the {flank}-flank blank data give a pinion rotation "
+            f"radius of {blank.pinion_rotation_radius * 1e3:.4f} mm, the mesh table's {key} "
+            f"{radius * 1e3:.4f} mm; allowed difference {LAMBDA_TOLERANCE:g} (relative). "
+            f"Set pinion_mean_radius_mm, the spiral, pitch and {angle}normal pressure angles "
+            "of the table's gear set"
+        )
+    return radius
 
 
 def lubricated_friction(spec, friction_coefficient: float, table) -> LubricatedFriction:
@@ -423,11 +572,12 @@ def lubricated_friction(spec, friction_coefficient: float, table) -> LubricatedF
     ----------
     spec : scenarios.scenario.MeshFrictionSpec
         Coefficient model, lubricant preset, bulk oil temperature, composite
-        roughness and the blank data of the mean point.
+        roughness and the blank data of the mean point of both flanks.
     friction_coefficient : float [-]
         μ of the ``"constant"`` model.
     table : contact.meshtable.MeshTable
-        Tooth numbers and ``lambda_p``.
+        Tooth numbers, ``lambda_p`` and the coast flank's
+        ``coast_rotation_radius_m`` (attribute, optional).
 
     Returns
     -------
@@ -436,32 +586,30 @@ def lubricated_friction(spec, friction_coefficient: float, table) -> LubricatedF
     Raises
     ------
     ModelParameterError
-        The blank data give a pinion rotation radius that differs from the
-        table's by more than :data:`LAMBDA_TOLERANCE` (blank of another gear set).
+        A flank's blank data give a pinion rotation radius that differs from
+        the table's by more than :data:`LAMBDA_TOLERANCE`
+        (:func:`flank_rotation_radius`).
     """
-    blank = hypoid_blank(spec, table.pinion_teeth, table.gear_teeth)
-    if abs(blank.pinion_rotation_radius / table.lambda_p - 1.0) > LAMBDA_TOLERANCE:
-        raise ModelParameterError(
-            f"[model.mesh_friction]: the blank data give lambda_p = "
-            f"{blank.pinion_rotation_radius * 1e3:.4f} mm, the mesh table "
-            f"{table.lambda_p * 1e3:.4f} mm; allowed difference {LAMBDA_TOLERANCE:g} "
-            "(relative). Set pinion_mean_radius_mm, the spiral, pitch and pressure "
-            "angles of the table's gear set"
-        )
-    kinematics = hypoid_mean_point_kinematics(blank)
+    pairs, radius = {}, {}
+    for flank in FLANKS:
+        blank = hypoid_blank(spec, table.pinion_teeth, table.gear_teeth, flank)
+        radius[flank] = flank_rotation_radius(blank, table, flank)
+        pairs[flank] = hypoid_mean_point_kinematics(blank).pairs
     model = coefficient_model(spec.model, friction_coefficient)
     oil = load_lubricant(spec.lubricant)
     return LubricatedFriction(
         mesh_friction=LubricatedMeshFriction(
             model, oil.at(spec.oil_temperature), SurfacePair.steel(spec.roughness)
         ),
-        pairs=kinematics.pairs,
-        lambda_p=table.lambda_p,
+        pairs=pairs["drive"],
+        lambda_p=radius["drive"],
         gear_ratio=table.gear_teeth / table.pinion_teeth,
+        coast_pairs=pairs["coast"],
+        coast_lambda_p=radius["coast"],
         description=(
             f"{spec.model} friction, {spec.lubricant} at "
             f"{spec.oil_temperature - 273.15:.0f} degC, roughness {spec.roughness * 1e6:.3g} um, "
-            "mean-point kinematics"
+            "mean-point kinematics per flank"
         ),
     )
 

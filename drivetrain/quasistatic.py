@@ -13,7 +13,10 @@ second.
 The mesh loss map (:func:`mesh_loss_map`) is the loss fraction
 ``ε = P_f/(T_p·ω_p)`` of the hypoid mesh over pinion torque × speed from the
 tribology functions of ``contact.tribology`` (the friction-coefficient model
-over the mean-point kinematics of the gear set); the dynamic model turns it
+over the mean-point kinematics of each flank of the gear set, the drive flank
+for positive and the coast flank for negative pinion torques, as the
+torsional model's hook :class:`drivetrain.friction.LubricatedFriction`); the
+dynamic model turns it
 into the friction coefficient of its flank-friction hook
 (:func:`effective_friction_coefficient`).
 
@@ -78,7 +81,7 @@ class CycleFollowingWarning(UserWarning):
 
 @dataclass(frozen=True, eq=False)
 class MeshLossMap:
-    """Mesh loss fraction over pinion torque × pinion speed.
+    """Mesh loss fraction of each flank over pinion torque × pinion speed.
 
     Attributes
     ----------
@@ -87,7 +90,9 @@ class MeshLossMap:
     speed : ndarray [rad/s]
         Pinion speed magnitudes, > 0, increasing (log-spaced).
     fraction : ndarray [-], shape (torque, speed)
-        ``ε = P_f/(T_p·ω_p)``.
+        ``ε = P_f/(|T_p|·ω_p)`` on the drive flank (T_p > 0).
+    coast_fraction : ndarray [-], shape (torque, speed)
+        ``ε`` on the coast flank (T_p < 0).
     description : str
         Friction model, lubricant and temperature the map was made with.
     """
@@ -95,31 +100,36 @@ class MeshLossMap:
     torque: np.ndarray
     speed: np.ndarray
     fraction: np.ndarray
+    coast_fraction: np.ndarray
     description: str = ""
 
     def loss_fraction(self, torque, speed):
-        """``ε`` at pinion torque(s) [N·m] and speed(s) [rad/s] (magnitudes used).
+        """``ε`` at pinion torque(s) [N·m] and speed(s) [rad/s].
 
-        Bilinear in log torque and log speed; outside the grid the edge value
-        holds (at vanishing load or speed the loss also vanishes through
-        ``P_f = ε·|T|·|ω|``).
+        The sign of the torque selects the flank (drive for T_p >= 0, coast
+        below, :func:`drivetrain.friction.loaded_flank`); bilinear in log
+        torque magnitude and log speed magnitude; outside the grid the edge
+        value holds (at vanishing load or speed the loss also vanishes
+        through ``P_f = ε·|T|·|ω|``).
         """
-        x = np.log(
-            np.clip(np.abs(np.asarray(torque, dtype=float)), self.torque[0], self.torque[-1])
-        )
+        torque = np.asarray(torque, dtype=float)
+        x = np.log(np.clip(np.abs(torque), self.torque[0], self.torque[-1]))
         y = np.log(np.clip(np.abs(np.asarray(speed, dtype=float)), self.speed[0], self.speed[-1]))
         gx, gy = np.log(self.torque), np.log(self.speed)
         i = np.clip(np.searchsorted(gx, x) - 1, 0, gx.size - 2)
         j = np.clip(np.searchsorted(gy, y) - 1, 0, gy.size - 2)
         u = (x - gx[i]) / (gx[i + 1] - gx[i])
         w = (y - gy[j]) / (gy[j + 1] - gy[j])
-        f = self.fraction
-        return (
-            (1 - u) * (1 - w) * f[i, j]
-            + u * (1 - w) * f[i + 1, j]
-            + (1 - u) * w * f[i, j + 1]
-            + u * w * f[i + 1, j + 1]
-        )
+
+        def bilinear(f):
+            return (
+                (1 - u) * (1 - w) * f[i, j]
+                + u * (1 - w) * f[i + 1, j]
+                + (1 - u) * w * f[i, j + 1]
+                + u * w * f[i + 1, j + 1]
+            )
+
+        return np.where(torque >= 0.0, bilinear(self.fraction), bilinear(self.coast_fraction))
 
     def loss_power(self, torque, speed):
         """Mesh friction loss ``ε·|T_p|·|ω_p|`` [W]."""
@@ -138,24 +148,31 @@ def mesh_loss_map(
     lambda_p: float,
     torque=None,
     speed=None,
+    coast_lambda_p: float | None = None,
 ) -> MeshLossMap:
-    """Tabulate the mesh loss fraction from the tribology functions.
+    """Tabulate the mesh loss fraction of both flanks from the tribology functions.
 
     Parameters
     ----------
     friction : scenarios.scenario.MeshFrictionSpec
         Coefficient model, lubricant, oil temperature, roughness and the blank
-        data of the mean point.
+        data of the mean point of both flanks.
     friction_coefficient : float [-]
         μ of the ``"constant"`` model.
     pinion_teeth, gear_teeth : int
     lambda_p : float [m]
-        Directional rotation radius of the pinion (normal mesh force
-        ``F = T_p/λ_p``), the mesh table's ``lambda_p_m``.
+        Pinion rotation radius at the drive flank's mean point (normal force
+        ``T_p/λ_p`` there), the mesh table's ``lambda_p_m``.
     torque : array [N·m], optional
-        Grid of pinion torques; default 28 log-spaced values from 1 to 2000.
+        Grid of pinion torque magnitudes; default 28 log-spaced values from 1
+        to 2000.
     speed : array [rad/s], optional
         Grid of pinion speeds; default 28 log-spaced values from 0.3 to 800.
+    coast_lambda_p : float [m], optional
+        Pinion rotation radius at the coast flank's mean point (normal force
+        ``|T_p|/λ_c``), the mesh table's attribute ``coast_rotation_radius_m``;
+        default the coast blank's estimate ``r_p cos α_nC cos ψ_p``, as
+        :func:`drivetrain.friction.flank_rotation_radius` without it.
 
     Returns
     -------
@@ -163,58 +180,48 @@ def mesh_loss_map(
 
     Notes
     -----
-    ``P_f = Σ_j μ_j W_j |v_sj|`` over the pairs of the mean-point kinematics
-    averaged over the mesh cycle (seed 000 [3]_ form, seed 003 eqs. 14–16),
-    ``ε = P_f/(T_p ω_p)`` (seed 003's inefficiency, Fig. 11 text), computed by
-    :func:`contact.tribology.mesh_power_loss`.
+    Per flank, ``P_f = Σ_j μ_j W_j |v_sj|`` over the pairs of the flank's
+    mean-point kinematics (:func:`drivetrain.friction.hypoid_blank`, the
+    flank's generated pressure angle) averaged over the mesh cycle (seed 000
+    [3]_ form, seed 003 eqs. 14–16) at ``W = |T_p|/λ_flank``,
+    ``ε = P_f/(|T_p| ω_p)`` (seed 003's inefficiency, Fig. 11 text), computed by
+    :func:`contact.tribology.mesh_power_loss`: the friction power the
+    torsional model's hook dissipates at the same torque and speed
+    (:meth:`drivetrain.friction.LubricatedFriction.moments`).
     """
     from contact.tribology import (
-        ConstantFriction,
         CorrelationRangeWarning,
-        EyringGreenwoodTripp,
-        HypoidMeanPoint,
         SurfacePair,
-        XuKahramanMixed,
         hypoid_mean_point_kinematics,
         load_lubricant,
         mesh_power_loss,
     )
+    from drivetrain.friction import coefficient_model, hypoid_blank
 
-    models = {
-        "eyring_greenwood_tripp": EyringGreenwoodTripp,
-        "xu_kahraman": XuKahramanMixed,
-        "constant": lambda: ConstantFriction(friction_coefficient),
-    }
     torque = np.geomspace(1.0, 2000.0, 28) if torque is None else np.asarray(torque, dtype=float)
     speed = np.geomspace(0.3, 800.0, 28) if speed is None else np.asarray(speed, dtype=float)
-    blank = HypoidMeanPoint(
-        pinion_teeth=pinion_teeth,
-        gear_teeth=gear_teeth,
-        pinion_mean_radius=friction.pinion_mean_radius,
-        pinion_spiral_angle=friction.pinion_spiral_angle,
-        gear_spiral_angle=friction.gear_spiral_angle,
-        pinion_pitch_angle=friction.pinion_pitch_angle,
-        gear_pitch_angle=friction.gear_pitch_angle,
-        normal_pressure_angle=friction.normal_pressure_angle,
-        profile_contact_ratio=friction.profile_contact_ratio,
-        total_contact_ratio=friction.total_contact_ratio,
-    )
-    kinematics = hypoid_mean_point_kinematics(blank)
-    oil = load_lubricant(friction.lubricant)
-    with warnings.catch_warnings():
-        # the map spans light loads and low speeds on purpose; the edges are
-        # outside some correlations' fitted ranges
-        warnings.simplefilter("ignore", CorrelationRangeWarning)
-        loss = mesh_power_loss(
-            models[friction.model](),
-            kinematics.pairs,
-            torque[:, None],
-            speed[None, :],
-            lambda_p,
-            oil.at(friction.oil_temperature),
-            SurfacePair.steel(friction.roughness),
-            kinematics.angle,
-        )
+    model = coefficient_model(friction.model, friction_coefficient)
+    oil = load_lubricant(friction.lubricant).at(friction.oil_temperature)
+    surfaces = SurfacePair.steel(friction.roughness)
+    fraction = {}
+    for flank, radius in (("drive", lambda_p), ("coast", coast_lambda_p)):
+        blank = hypoid_blank(friction, pinion_teeth, gear_teeth, flank)
+        kinematics = hypoid_mean_point_kinematics(blank)
+        with warnings.catch_warnings():
+            # the map spans light loads and low speeds on purpose; the edges are
+            # outside some correlations' fitted ranges
+            warnings.simplefilter("ignore", CorrelationRangeWarning)
+            loss = mesh_power_loss(
+                model,
+                kinematics.pairs,
+                torque[:, None],
+                speed[None, :],
+                blank.pinion_rotation_radius if radius is None else radius,
+                oil,
+                surfaces,
+                kinematics.angle,
+            )
+        fraction[flank] = np.asarray(loss.friction_power / loss.input_power)
     description = (
         f"{friction.model} friction, {friction.lubricant} at "
         f"{friction.oil_temperature - 273.15:.0f} degC, roughness {friction.roughness * 1e6:.3g} um"
@@ -222,7 +229,8 @@ def mesh_loss_map(
     return MeshLossMap(
         torque=torque,
         speed=speed,
-        fraction=np.asarray(loss.friction_power / loss.input_power),
+        fraction=fraction["drive"],
+        coast_fraction=fraction["coast"],
         description=description,
     )
 

@@ -412,7 +412,7 @@ def coulomb_coefficient(friction, pinion_speed: float, pinion_torque: float, lam
         speed and torque, so the value a lubricated hook would refresh to stays
         the same over the run.
     """
-    from drivetrain.friction import LubricatedFriction
+    from drivetrain.friction import LubricatedFriction, loaded_flank
     from drivetrain.torsional import ConstantFriction
 
     if friction is None:
@@ -422,7 +422,8 @@ def coulomb_coefficient(friction, pinion_speed: float, pinion_torque: float, lam
     if isinstance(friction, LubricatedFriction):
         force = max(abs(pinion_torque) / lambda_p, friction.minimum_force)
         speed = max(abs(pinion_speed), friction.minimum_speed)
-        return float(friction.moments(force, speed).coefficient)
+        # the coefficient at the loaded flank's physical normal force
+        return float(friction.moments(force, speed, loaded_flank(pinion_torque)).coefficient)
     raise SweepInputError(
         f"sweeps take Coulomb or lubricated flank friction; the scenario gives "
         f"{type(friction).__name__}"

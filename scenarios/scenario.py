@@ -246,6 +246,13 @@ class MeshFrictionSpec:
         Key ``normal_pressure_angle_deg``, default 16.683°: the generated
         drive-flank pressure angle of the 13x36 preset (20° less the ISO 23509
         Method 1 limit pressure angle 3.317°), as in the computed default table.
+    coast_normal_pressure_angle : float [rad]
+        Key ``coast_normal_pressure_angle_deg``, default 25.817°: the generated
+        coast-flank pressure angle of the 13x36 preset. ``contact.design``
+        (ISO 23509 Method 1, formula (32)) gives the preset
+        (``contact/gearsets/mohammadpour2014_13x36.toml``) the limit pressure
+        angle α_lim = −3.3165° and, with ``limit_pressure_angle_factor`` 1,
+        α_nD = 20° + α_lim = 16.6835° and α_nC = 22.5° − α_lim = 25.8165°.
     profile_contact_ratio, total_contact_ratio : float [-]
         Default 1.3 and 2.6 (assumed; seed 003: about three pairs in mesh).
     """
@@ -317,6 +324,15 @@ class MeshFrictionSpec:
     normal_pressure_angle: float = spec_field(
         "normal_pressure_angle_deg",
         deg_to_rad(16.683),
+        unit="deg",
+        to_si=deg_to_rad,
+        from_si=rad_to_deg,
+        gt=0.0,
+        lt=0.8,
+    )
+    coast_normal_pressure_angle: float = spec_field(
+        "coast_normal_pressure_angle_deg",
+        deg_to_rad(25.817),
         unit="deg",
         to_si=deg_to_rad,
         from_si=rad_to_deg,

@@ -15,13 +15,17 @@ import warnings
 import numpy as np
 import pytest
 
+from contact.design import design_blank
+from contact.gearset import read_gearset
 from contact.tables import load_default
 from contact.tribology import (
     CorrelationRangeWarning,
     EyringGreenwoodTripp,
+    HypoidMeanPoint,
     LubricatedMeshFriction,
     NoFriction,
     SurfacePair,
+    hypoid_mean_point_kinematics,
     load_lubricant,
 )
 from drivetrain.friction import (
@@ -37,9 +41,9 @@ from drivetrain.torsional import (
     TorsionalInputs,
     TorsionalState,
 )
-from scenarios import load_scenario, reference_trajectory
+from scenarios import SpecError, load_scenario, reference_trajectory
 from scenarios.scenario import MeshFrictionSpec
-from scenarios.units import mph_to_mps, radps_to_rpm
+from scenarios.units import mph_to_mps, radps_to_rpm, rpm_to_radps
 
 TABLE = load_default("mohammadpour2014_13x36")
 RATIO = TABLE.gear_teeth / TABLE.pinion_teeth
@@ -144,9 +148,167 @@ def test_correlation_range_warnings_are_reported_once_per_hook():
     assert not any(" spans " in m for m in messages)
 
 
+# ---------------------------------------------------------------------------
+# Per-flank evaluation (drive for T_p >= 0, coast for T_p < 0)
+# ---------------------------------------------------------------------------
+
+#: Coast flank's mean-point pinion rotation radius of the packaged table [m].
+COAST_LAMBDA = TABLE.dataset.attrs["coast_rotation_radius_m"]
+PRESET = "contact/gearsets/mohammadpour2014_13x36.toml"
+
+
+def seed003_direct():
+    """The tribology model of :func:`hook` built directly (seed 003 oil at 100 °C)."""
+    return LubricatedMeshFriction(
+        EyringGreenwoodTripp(),
+        load_lubricant("mohammadpour2014_table6").at(373.15),
+        SurfacePair.steel(0.5e-6),
+    )
+
+
+def flank_pairs(pressure_angle):
+    """Mean-point pair kinematics of the default blank at a normal pressure angle [rad]."""
+    s = MeshFrictionSpec()
+    blank = HypoidMeanPoint(
+        13,
+        36,
+        s.pinion_mean_radius,
+        s.pinion_spiral_angle,
+        s.gear_spiral_angle,
+        s.pinion_pitch_angle,
+        s.gear_pitch_angle,
+        pressure_angle,
+        s.profile_contact_ratio,
+        s.total_contact_ratio,
+    )
+    return hypoid_mean_point_kinematics(blank).pairs
+
+
+def hook_power(moments, force, omega_p):
+    t_fp, t_fg = moments.torques(force, omega_p, omega_p / RATIO, math.nan)
+    return -(t_fp * omega_p + t_fg * omega_p / RATIO)
+
+
+def test_default_coast_pressure_angle_is_the_presets_generated_one():
+    # ISO 23509 Method 1 (contact.design): alpha_nC = 22.5 deg - alpha_lim, alpha_lim < 0
+    design = design_blank(read_gearset(PRESET).blank)
+    spec = MeshFrictionSpec()
+    assert math.degrees(design.limit_pressure_angle) == pytest.approx(-3.3165, abs=1e-4)
+    assert math.degrees(spec.coast_normal_pressure_angle) == pytest.approx(
+        math.degrees(design.coast_pressure_angle), abs=5e-4
+    )
+    assert math.degrees(spec.normal_pressure_angle) == pytest.approx(
+        math.degrees(design.drive_pressure_angle), abs=5e-4
+    )
+    with pytest.raises(SpecError, match="coast_normal_pressure_angle_deg"):
+        MeshFrictionSpec(coast_normal_pressure_angle=math.radians(50.0))
+
+
+def test_coast_kinematics_follow_the_coast_pressure_angle_and_radius():
+    friction = hook()
+    spec = MeshFrictionSpec()
+    alpha_d, alpha_c = spec.normal_pressure_angle, spec.coast_normal_pressure_angle
+    # ry = ratio x rx at the pitch point, rx_pitch = r_vp r_vg sin(alpha)/(r_vp + r_vg)
+    ry_d = np.nanmax(friction.pairs.ry)
+    ry_c = np.nanmax(friction.coast_pairs.ry)
+    assert ry_c / ry_d == pytest.approx(math.sin(alpha_c) / math.sin(alpha_d), rel=1e-12)
+    # the profile path eps_a pi m_n cos(alpha) is shorter on the coast flank: less sliding
+    assert np.nanmax(friction.coast_pairs.sliding_velocity) < np.nanmax(
+        friction.pairs.sliding_velocity
+    )
+    # the radii are the table's; the blank estimate r_p cos(alpha) cos(psi_p) is within 0.5 %
+    assert (friction.lambda_p, friction.coast_lambda_p) == (TABLE.lambda_p, COAST_LAMBDA)
+    blank_c = spec.pinion_mean_radius * math.cos(alpha_c) * math.cos(spec.pinion_spiral_angle)
+    assert blank_c == pytest.approx(COAST_LAMBDA, rel=5e-3)
+    assert COAST_LAMBDA / TABLE.lambda_p == pytest.approx(0.935, abs=2e-3)  # 19.96/21.35 mm
+
+
+def test_coast_hook_dissipates_the_tribology_power_at_the_coast_normal_force():
+    friction = hook()
+    torque, omega_p = -200.0, rpm_to_radps(2000.0)
+    moments = friction.refresh(None, TorsionalInputs(torque, 0.0), nominal_state(omega_p))
+    assert moments.flank == "coast"
+    # the physical normal force on the coast flank is |T_p|/lambda_c, over its own kinematics
+    pairs = flank_pairs(MeshFrictionSpec().coast_normal_pressure_angle)
+    direct = seed003_direct()
+    force_c = abs(torque) / COAST_LAMBDA
+    calls = [
+        direct.mesh_friction(force_c, omega_p, omega_p / RATIO, pairs.at(i))
+        for i in range(pairs.load_share.shape[0])
+    ]
+    expected = np.mean([c.power for c in calls])
+    # the torsional model's mesh force is T_p/lambda_p (negative: coast flank)
+    assert hook_power(moments, torque / TABLE.lambda_p, omega_p) == pytest.approx(
+        expected, rel=1e-9
+    )
+    share = pairs.load_share
+    sliding = np.where(share > 0.0, np.abs(np.nan_to_num(pairs.sliding_velocity)), 0.0)
+    mu = np.array([c.coefficient for c in calls])
+    assert moments.coefficient == pytest.approx(
+        np.sum(mu * share * sliding) / np.sum(share * sliding), rel=1e-9
+    )
+
+
+def test_drive_hook_is_the_drive_flank_evaluation_at_t_over_lambda_p():
+    friction = hook()
+    torque, omega_p = 200.0, rpm_to_radps(2000.0)
+    moments = friction.refresh(None, TorsionalInputs(torque, 0.0), nominal_state(omega_p))
+    assert moments.flank == "drive"
+    pairs = flank_pairs(MeshFrictionSpec().normal_pressure_angle)
+    force = torque / TABLE.lambda_p
+    mesh = seed003_direct().mesh_friction(force, omega_p, omega_p / RATIO, pairs)
+    n = pairs.load_share.shape[0]
+    assert moments.pinion_arm == pytest.approx(-mesh.pinion_torque / (n * force), rel=1e-12)
+    assert moments.gear_arm == pytest.approx(mesh.gear_torque / (n * force), rel=1e-12)
+    assert hook_power(moments, force, omega_p) == pytest.approx(mesh.power / n, rel=1e-12)
+
+
+def test_refresh_re_evaluates_when_the_held_torque_changes_flank():
+    friction = hook()
+    state = nominal_state(150.0)
+    drive = friction.refresh(None, TorsionalInputs(200.0, 0.0), state)
+    coast = friction.refresh(drive, TorsionalInputs(-200.0, 0.0), state)
+    assert (drive.flank, coast.flank) == ("drive", "coast")
+    assert friction.refresh(coast, TorsionalInputs(-201.0, 0.0), state) is coast
+    with pytest.raises(ModelParameterError, match="did you mean 'coast'"):
+        friction.moments(5000.0, 100.0, "cost")
+
+
+def test_constant_coefficient_on_the_coast_flank_loads_its_own_radius():
+    # coast, steady: |T_p| = W (lambda_c - mu a_p), loss mu W s_bar w, with W the physical force,
+    # so eps = mu s_bar/(lambda_c - mu a_p) over the coast kinematics
+    mu = 0.05
+    friction = hook("constant", friction_coefficient=mu)
+    pairs = flank_pairs(MeshFrictionSpec().coast_normal_pressure_angle)
+    loaded = pairs.load_share > 0.0
+
+    def mean_arm(arm):
+        return np.mean(np.sum(np.where(loaded, pairs.load_share * arm, 0.0), axis=1))
+
+    arm_p, sliding = mean_arm(pairs.pinion_friction_arm), mean_arm(np.abs(pairs.sliding_velocity))
+    expected = mu * sliding / (COAST_LAMBDA - mu * arm_p)
+    assert friction.inefficiency(-5000.0 * TABLE.lambda_p, 100.0) == pytest.approx(expected, 1e-12)
+    assert friction.moments(5000.0, 100.0, "coast").coefficient == pytest.approx(mu, rel=1e-12)
+
+
+@pytest.mark.parametrize("torque", [200.0, -200.0])
+def test_zero_coefficient_loses_nothing_on_either_flank(torque):
+    friction = hook("constant", friction_coefficient=0.0)
+    omega_p = rpm_to_radps(2000.0)
+    moments = friction.refresh(None, TorsionalInputs(torque, 0.0), nominal_state(omega_p))
+    assert moments.flank == ("drive" if torque > 0.0 else "coast")
+    assert (moments.pinion_arm, moments.gear_arm, moments.coefficient) == (0.0, 0.0, 0.0)
+    assert hook_power(moments, torque / TABLE.lambda_p, omega_p) == 0.0
+    assert friction.inefficiency(torque, omega_p) == 0.0
+
+
 def test_blank_of_another_gear_set_is_rejected():
     spec = MeshFrictionSpec(pinion_mean_radius=0.040, **SEED003_OIL)
     with pytest.raises(ModelParameterError, match="lambda_p"):
+        lubricated_friction(spec, 0.05, TABLE)
+    # a coast pressure angle of another set: its radius misses the table's coast radius
+    spec = MeshFrictionSpec(coast_normal_pressure_angle=math.radians(22.5), **SEED003_OIL)
+    with pytest.raises(ModelParameterError, match="coast_rotation_radius_m"):
         lubricated_friction(spec, 0.05, TABLE)
 
 

@@ -9,6 +9,7 @@ import pytest
 
 from contact.tables import load_default
 from contact.tribology import HypoidMeanPoint, hypoid_mean_point_kinematics
+from drivetrain.friction import lubricated_friction
 from drivetrain.quasistatic import (
     DECELERATION_THRESHOLD,
     DRIVEN_WHEEL_SHARE,
@@ -19,6 +20,7 @@ from drivetrain.quasistatic import (
 )
 from scenarios import CycleDrive, DriveCycle, SpecError, load_scenario, road_load_force
 from scenarios.scenario import MeshFrictionSpec
+from scenarios.units import rpm_to_radps
 
 TABLE = load_default("mohammadpour2014_13x36")
 
@@ -63,6 +65,41 @@ def test_constant_friction_map_is_mu_times_mean_load_weighted_sliding_over_lambd
     pairs = hypoid_mean_point_kinematics(blank).pairs
     arm = np.nansum(pairs.load_share * np.abs(pairs.sliding_velocity), axis=1).mean()
     np.testing.assert_allclose(table.fraction, mu * arm / TABLE.lambda_p, rtol=1e-12)
+
+
+@pytest.mark.filterwarnings("ignore::contact.tribology.CorrelationRangeWarning")
+@pytest.mark.parametrize("model", ["eyring_greenwood_tripp", "xu_kahraman"])
+def test_coast_loss_map_equals_the_dynamic_hooks_loss_at_a_negative_torque(model):
+    # both evaluate the coast flank's kinematics at W = |T_p|/lambda_c; the hook's power at
+    # the torsional model's force |T_p|/lambda_p is |F| |m_p w_p - m_g w_g|
+    spec = MeshFrictionSpec(model=model)
+    coast_lambda = TABLE.dataset.attrs["coast_rotation_radius_m"]
+    omega_p, ratio = rpm_to_radps(2000.0), 36.0 / 13.0
+    loss_map = mesh_loss_map(
+        spec,
+        0.05,
+        13,
+        36,
+        TABLE.lambda_p,
+        torque=[100.0, 200.0, 400.0],
+        speed=[0.5 * omega_p, omega_p, 2.0 * omega_p],
+        coast_lambda_p=coast_lambda,
+    )
+    hook = lubricated_friction(spec, 0.05, TABLE)
+    for torque, flank in ((-200.0, "coast"), (200.0, "drive")):
+        force = abs(torque) / TABLE.lambda_p
+        m = hook.moments(force, omega_p, flank)
+        dynamic = force * abs(m.pinion_arm * omega_p - m.gear_arm * omega_p / ratio)
+        assert float(loss_map.loss_power(torque, omega_p)) == pytest.approx(dynamic, rel=1e-6)
+    # the coast flank is evaluated on its own: another pressure angle and radius
+    assert loss_map.coast_fraction[1, 1] != pytest.approx(loss_map.fraction[1, 1], rel=1e-3)
+
+
+def test_zero_coefficient_map_loses_nothing_on_either_flank():
+    loss_map = mesh_loss_map(MeshFrictionSpec(model="constant"), 0.0, 13, 36, TABLE.lambda_p)
+    assert np.all(loss_map.fraction == 0.0)
+    assert np.all(loss_map.coast_fraction == 0.0)
+    assert loss_map.loss_power(-200.0, 200.0) == 0.0
 
 
 def test_effective_coefficient_dissipates_the_loss_fraction_in_steady_state():
