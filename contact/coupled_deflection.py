@@ -323,11 +323,11 @@ def deflection_table(axle: str, runs) -> DeflectionTable:
         Name recorded with the table.
     runs : sequence of CoupledDeflection
         One flank, increasing torque.
+
+    Returns
+    -------
+    DeflectionTable
+        With the misalignments and the centre deflections of the converged
+        deflections (:meth:`DeflectionTable.from_deflections`).
     """
-    m = [r.deflection.misalignments for r in runs]
-    return DeflectionTable(
-        axle,
-        runs[0].flank,
-        np.array([r.pinion_torque for r in runs]),
-        *(np.array([x[k] for x in m]) for k in ("delta_p", "delta_w", "delta_y", "delta_sigma")),
-    )
+    return DeflectionTable.from_deflections(axle, [r.deflection for r in runs])

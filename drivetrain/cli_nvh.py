@@ -410,8 +410,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 def _coupled_deflection(axle, torques) -> tuple[dict, object]:
     """Deflection tables of the deflection–LTCA iteration (both flanks) and their iterations."""
-    from contact.coupled_deflection import coupled_misalignment_table
-    from contact.deflection import DeflectionTable
+    from contact.coupled_deflection import coupled_misalignment_table, deflection_table
     from contact.gearsets import list_gearsets, load_gearset
     from contact.surfaces import build_geometry
     from contact.tables_builder import flank_model
@@ -429,9 +428,8 @@ def _coupled_deflection(axle, torques) -> tuple[dict, object]:
     out = {}
     for direction, flank in (("forward", "drive"), ("reverse", "coast")):
         runs = solutions[flank]
-        deflections = [r.deflection for r in runs]
         out[direction] = {
-            **DeflectionTable.from_deflections(axle.name, deflections).to_dict(),
+            **deflection_table(axle.name, runs).to_dict(),
             "ltca_iterations": [r.iterations for r in runs],
         }
     return out, table
