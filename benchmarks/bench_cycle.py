@@ -8,7 +8,8 @@ object with
 - the wall time, the real-time factor (wall / simulated time), the peak memory
   (max RSS) and the integration statistics (steps, step range, skipped standstill);
 - the targets: dynamic run <= 15 min and <= 4 GB, quasi-static path <= 2 s;
-- the acceptance figures: max speed-tracking error (R83/GTR 15 tolerance 2 km/h),
+- the acceptance figures: max speed-tracking error (R83/GTR 15 tolerance 2 km/h)
+  pointwise and against the tests' ±2 km/h, ±1 s band (margin, excursions),
   gears against the prescribed schedule (NEDC), energy-balance residual (< 1 %),
   dynamic vs quasi-static wheel energy and axle loss (< 2 %), mean mesh
   efficiency per phase and NVH (dynamic DTE and mesh-acceleration RMS) per
@@ -83,6 +84,9 @@ def main(cycle: str = "wltc3b", out: str | None = None) -> dict:
         "within_memory_target": peak_gb <= MEMORY_TARGET_GB,
         "quasi_static_within_target": quasi_static_s <= QUASI_STATIC_TARGET_S,
         "speed_tracking_error_max_kmh": summary["speed_tracking_error_max_kmh"],
+        "speed_trace_band_margin_kmh": summary["speed_trace_band_margin_kmh"],
+        "speed_trace_excursions": summary["speed_trace_excursions"],
+        "speed_trace_excursion_longest_s": summary["speed_trace_excursion_longest_s"],
         "prescribed_gear_agreement": _gear_agreement(result, scenario),
         "energy_balance_residual": summary["energy_balance_residual"],
         "cycle_energy_wheel_J": summary["cycle_energy_wheel_J"],

@@ -560,6 +560,28 @@ class MeshTable:
         """Mean directional rotation radius of the gear [m]."""
         return float(self._ds.attrs["lambda_g_m"])
 
+    def rotation_radius(self, flank: str) -> float:
+        """Pinion rotation radius at one flank's own mean point [m].
+
+        Parameters
+        ----------
+        flank : {"drive", "coast"}
+
+        Returns
+        -------
+        float [m]
+            :attr:`lambda_p` on the drive flank; on the coast flank the
+            attribute ``coast_rotation_radius_m`` of a computed table (its
+            own line of action, along which its stiffness is
+            ``mesh_stiffness*(lambda_p/r)**2``), else :attr:`lambda_p`
+            (tables that give one line of action for both flanks).
+        """
+        if flank not in FLANKS:
+            raise unknown_name_error("flank", flank, FLANKS)
+        if flank == "coast" and "coast_rotation_radius_m" in self._ds.attrs:
+            return float(self._ds.attrs["coast_rotation_radius_m"])
+        return self.lambda_p
+
     @property
     def period(self) -> float:
         """Mesh period in pinion angle, ``2*pi/N_p`` [rad]."""
@@ -967,6 +989,10 @@ def _validate_attrs(attrs: Mapping) -> None:
             f"lambda_g_m/lambda_p_m = {lam_g / lam_p!r} must equal gear_teeth/pinion_teeth = "
             f"{n_g / n_p!r} (conjugate action); set lambda_g = lambda_p*{n_g}/{n_p}"
         )
+    if "coast_rotation_radius_m" in attrs:
+        r_c = float(attrs["coast_rotation_radius_m"])
+        if not 0 < r_c < math.inf:
+            raise SpecError(f"coast_rotation_radius_m = {r_c!r}; allowed: finite > 0")
     b_eff = float(attrs["effective_face_width_m"])
     if not (b_eff > 0 or math.isnan(b_eff)):
         raise SpecError(f"effective_face_width_m = {b_eff!r}; allowed: > 0 or NaN (unknown)")

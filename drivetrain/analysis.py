@@ -58,6 +58,7 @@ __all__ = [
     "remove_trend",
     "rms",
     "sampling_rate",
+    "speed_trace_band",
     "stft_map",
     "wavelet_map",
 ]
@@ -90,6 +91,17 @@ class OrderSpectrum(NamedTuple):
     """Peak amplitude per order bin, in the unit of the signal."""
 
 
+class SpeedTraceBand(NamedTuple):
+    """How a driven speed keeps the tolerance band of a drive-cycle trace."""
+
+    margin: float
+    """Smallest distance of the speed from the nearer band edge [m/s]; < 0 outside."""
+    excursions: np.ndarray
+    """Start and end of each interval outside the band, shape (k, 2) [s]."""
+    longest: float
+    """Duration of the longest excursion [s] (0 without any)."""
+
+
 class TimeFrequencyMap(NamedTuple):
     """Amplitude of a signal over time and frequency."""
 
@@ -99,6 +111,12 @@ class TimeFrequencyMap(NamedTuple):
     """Frequencies of the rows [Hz]."""
     amplitude: np.ndarray
     """Peak amplitude of the component at (frequency, time), shape (n_freq, n_time)."""
+
+
+#: Drive-trace tolerance of the WLTP and NEDC chassis-dynamometer tests: ±2 km/h
+#: in speed and ±1 s in time (GTR 15 Annex 6; UNECE R83 Annex 4a).
+SPEED_TOLERANCE = 2.0 / 3.6
+TIME_TOLERANCE = 1.0
 
 
 # ----------------------------------------------------------------------------
@@ -951,3 +969,87 @@ def contact_loss_intervals(in_contact: Any, t: np.ndarray | None = None) -> np.n
     starts = np.flatnonzero(edges == 1)
     ends = np.minimum(np.flatnonzero(edges == -1), t.size - 1)
     return np.column_stack((t[starts], t[ends])) if starts.size else np.empty((0, 2))
+
+
+def speed_trace_band(
+    t: Any,
+    speed: np.ndarray | None = None,
+    target: np.ndarray | None = None,
+    *,
+    speed_tolerance: float = SPEED_TOLERANCE,
+    time_tolerance: float = TIME_TOLERANCE,
+    resolution: float = 0.05,
+) -> SpeedTraceBand:
+    """Check a driven speed against the tolerance band of its drive-cycle trace.
+
+    The band of the chassis-dynamometer tests [6]_: at each time the speed may
+    lie between the lowest trace speed within ``±time_tolerance`` less
+    ``speed_tolerance`` and the highest one within it plus ``speed_tolerance``
+    (±2 km/h and ±1 s in the WLTP and the NEDC), so a speed that lags an
+    acceleration by up to a second stays inside. GTR 15 accepts excursions
+    during gear changes that last no longer than 1 s each.
+
+    Parameters
+    ----------
+    t : array_like [s] or Result or xarray.Dataset
+        Sample times, or a result with channels ``t``, ``vehicle_speed`` and
+        ``target_speed``.
+    speed, target : array_like [m/s]
+        Driven speed and trace speed at ``t``.
+    speed_tolerance : float [m/s]
+    time_tolerance : float [s]
+    resolution : float [s]
+        Grid on which both are compared (linear interpolation); a multiple
+        of it divides 1 s so the vertices of a 1 Hz schedule lie on it.
+
+    Returns
+    -------
+    SpeedTraceBand
+
+    References
+    ----------
+    .. [6] UN GTR No. 15 (WLTP), Annex 6, "Speed trace tolerances", and UNECE
+       Regulation No. 83, Annex 4a: ±2 km/h and ±1 s. The WLTP validation
+       report evaluates its tests in the same band (UNECE informal document
+       WLTP-DTP, validation 2: "± 2 km/h, ± 1 s").
+    """
+    from scipy.ndimage import maximum_filter1d, minimum_filter1d
+
+    ds = _as_dataset(t)
+    if ds is not None:
+        t = _channel(ds, "t")
+        speed = _channel(ds, "vehicle_speed") if speed is None else speed
+        target = _channel(ds, "target_speed") if target is None else target
+    t = np.asarray(t, dtype=float)
+    speed = np.asarray(_required(speed, "speed"), dtype=float)
+    target = np.asarray(_required(target, "target"), dtype=float)
+    if not (t.ndim == 1 and t.shape == speed.shape == target.shape and t.size >= 2):
+        raise AnalysisInputError(
+            f"t {t.shape}, speed {speed.shape} and target {target.shape} must be equal 1-D "
+            "with at least 2 samples"
+        )
+    if np.any(np.diff(t) <= 0.0):
+        raise AnalysisInputError("t must increase strictly")
+    for name, value in (
+        ("speed_tolerance", speed_tolerance),
+        ("time_tolerance", time_tolerance),
+        ("resolution", resolution),
+    ):
+        if not (np.isfinite(value) and value >= 0.0) or (name == "resolution" and value == 0.0):
+            bound = "> 0" if name == "resolution" else ">= 0"
+            raise AnalysisInputError(f"{name} = {value!r}: must be finite and {bound}")
+    grid = np.arange(t[0], t[-1] + 0.5 * resolution, resolution)
+    grid = grid[grid <= t[-1]]
+    v = np.interp(grid, t, speed)
+    trace = np.interp(grid, t, target)
+    width = 2 * int(round(time_tolerance / resolution)) + 1
+    lower = minimum_filter1d(trace, width, mode="nearest") - speed_tolerance
+    upper = maximum_filter1d(trace, width, mode="nearest") + speed_tolerance
+    distance = np.minimum(v - lower, upper - v)
+    outside = np.concatenate(([False], distance < 0.0, [False])).astype(np.int8)
+    edges = np.diff(outside)
+    starts = np.flatnonzero(edges == 1)
+    ends = np.minimum(np.flatnonzero(edges == -1), grid.size - 1)
+    excursions = np.column_stack((grid[starts], grid[ends])) if starts.size else np.empty((0, 2))
+    longest = float(np.max(excursions[:, 1] - excursions[:, 0])) if starts.size else 0.0
+    return SpeedTraceBand(float(np.min(distance)), excursions, longest)

@@ -159,6 +159,8 @@ def _format_summary(summary: dict) -> str:
         ("wall_s", "{:.1f} s wall"),
         ("vehicle_speed_max_kmh", "max vehicle speed {:.1f} km/h"),
         ("speed_tracking_error_max_kmh", "max speed-tracking error {:.2f} km/h"),
+        ("speed_trace_band_margin_kmh", "margin to the ±2 km/h, ±1 s trace band {:+.2f} km/h"),
+        ("speed_trace_excursion_longest_s", "longest excursion from the trace band {:.2f} s"),
         ("dte_rms_m", "DTE RMS {:.3e} m"),
         ("mesh_force_mean_N", "mean mesh force {:.0f} N"),
         ("mesh_frequency_max_Hz", "max mesh frequency {:.0f} Hz"),

@@ -626,11 +626,12 @@ def scenario_friction(model_spec, table):
     -------
     ConstantFriction, LubricatedFriction or None
         Without ``mesh_friction``: :class:`~drivetrain.torsional.ConstantFriction`
-        with ``friction_coefficient`` on the table's friction arm (None at
-        μ = 0); with it: :func:`lubricated_friction`.
+        with ``friction_coefficient`` on the table's friction arm and each
+        flank's normal force (``ConstantFriction.for_table``; None at μ = 0);
+        with it: :func:`lubricated_friction`.
     """
     spec = model_spec.mesh_friction
     mu = model_spec.friction_coefficient
     if spec is None:
-        return ConstantFriction(mu) if mu > 0.0 else None
+        return ConstantFriction.for_table(mu, table) if mu > 0.0 else None
     return lubricated_friction(spec, mu, table)

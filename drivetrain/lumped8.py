@@ -140,7 +140,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -479,7 +479,7 @@ class Lumped8Parameters:
     coast : LineOfAction or None
         LOA of the coast flank; None uses the drive flank's.
     half_backlash : float [m]
-        b along the LOA.
+        b along the line of action of ``mesh_radius`` (each flank takes ``ρ·b``).
     damping_ratio : float [-]
         ζ of the mesh; ``c = 2ζ·sqrt(k_mean·m_eq)`` with the torsional
         equivalent mass ``m_eq = 1/(λp²/Ip + λg²/Ig)`` (as the torsional model).
@@ -498,7 +498,20 @@ class Lumped8Parameters:
         ``±((T_fp + (N_p/N_g)·T_fg)/s_p)·t`` on the translations (module
         docstring); a refreshed
         model is evaluated once, at the initial state (the inputs are
-        constant).
+        constant). The hook receives the mesh force along ``mesh_radius``
+        (the torsional model's ``F``), so its torques are those of the
+        torsional model on either flank.
+    mesh_radius : float or None [m]
+        Pinion rotation radius ``r`` along which the mesh slices give the
+        stiffness and excitation and ``half_backlash`` is given (a
+        ``contact.MeshTable`` stores both flanks along its ``lambda_p``, the
+        drive flank's). A flank whose line of action has another mean radius
+        ``λ_f`` meshes on its own line with the slice scaled by
+        ``ρ = λ_f/r`` (:meth:`flank_scale`): stiffness ``k/ρ²``, excitation
+        and half backlash ``ρ·e``, ``ρ·b``, mesh damping ``c/ρ²``. Its
+        torsional action (``k·r²`` per unit relative rotation) is unchanged,
+        and the force along its line is the physical normal force ``T/λ_f``.
+        None: the drive line's mean ``λp`` (no scaling of the drive flank).
     """
 
     pinion_mass: float
@@ -519,6 +532,7 @@ class Lumped8Parameters:
     pinion_torque: float = 0.0
     gear_torque: float = 0.0
     friction: object = None
+    mesh_radius: float | None = None
 
     def __post_init__(self):
         for name in ("pinion_mass", "pinion_inertia", "gear_mass", "gear_inertia"):
@@ -533,6 +547,8 @@ class Lumped8Parameters:
                 raise ModelParameterError(f"{name} = {value!r}: must be an integer >= 1")
         _require("half_backlash", self.half_backlash, strict=False)
         _require("damping_ratio", self.damping_ratio, strict=False)
+        if self.mesh_radius is not None:
+            _require("mesh_radius", self.mesh_radius)
         for name in ("pinion_torque", "gear_torque"):
             if not math.isfinite(getattr(self, name)):
                 raise ModelParameterError(f"{name} = {getattr(self, name)!r}: must be finite")
@@ -552,6 +568,25 @@ class Lumped8Parameters:
     def coast_line(self) -> LineOfAction:
         """LOA of the coast flank (the drive flank's when ``coast`` is None)."""
         return self.drive if self.coast is None else self.coast
+
+    def flank_scale(self, flank: str) -> float:
+        """``ρ = λ_f/r``: a flank line's mean pinion radius over :attr:`mesh_radius` [-].
+
+        Parameters
+        ----------
+        flank : {"drive", "coast"}
+
+        Returns
+        -------
+        float
+            1 for the drive flank when ``mesh_radius`` is None; the slice of
+            the flank is scaled by it (class docstring).
+        """
+        if flank not in ("drive", "coast"):
+            raise ModelParameterError(f"flank = {flank!r}: 'drive' or 'coast'")
+        line = self.drive if flank == "drive" else self.coast_line
+        radius = self.lambda_p if self.mesh_radius is None else self.mesh_radius
+        return float(np.mean(line.lambda_p)) / radius
 
     @property
     def lambda_p(self) -> float:
@@ -721,8 +756,26 @@ def _mesh_coordinates(params: Lumped8Parameters) -> tuple[np.ndarray, int]:
     return forward, size
 
 
+class _ScaledSlice:
+    """A mesh slice moved onto a line of action of radius ``ρ·r`` (``Lumped8Parameters.mesh_radius``).
+
+    Stiffness ``k/ρ²``, excitation ``ρ·e``; the friction arm (a sliding
+    speed per unit pinion speed) and the angle grid are unchanged.
+    """
+
+    def __init__(self, mesh_slice, rho: float):
+        self.angle_step = mesh_slice.angle_step
+        self.stiffness = np.asarray(mesh_slice.stiffness, dtype=float) / rho**2
+        self.excitation_te_loa = rho * np.asarray(mesh_slice.excitation_te_loa, dtype=float)
+        self.friction_arm = np.asarray(mesh_slice.friction_arm, dtype=float)
+
+
 def _mesh_slices(params: Lumped8Parameters, mesh: MeshProvider) -> tuple[_FlankData, _FlankData]:
-    """Drive and coast slices at the applied pinion torque (clamped to the table range)."""
+    """Drive and coast slices at the applied pinion torque (clamped to the table range).
+
+    Each on its own line of action (``Lumped8Parameters.flank_scale``): stiffness,
+    excitation and mesh damping of the flank's line.
+    """
     torque = abs(params.pinion_torque)
     data = []
     for flank in ("drive", "coast"):
@@ -734,7 +787,12 @@ def _mesh_slices(params: Lumped8Parameters, mesh: MeshProvider) -> tuple[_FlankD
                 f"[{low:.4g}, {high:.4g}] N·m ({flank} flank): using the nearest level",
                 stacklevel=3,
             )
-        data.append(_FlankData.from_slice(mesh.angle_slice(level, flank), params, level))
+        rho = params.flank_scale(flank)
+        data.append(
+            _FlankData.from_slice(_ScaledSlice(mesh.angle_slice(level, flank), rho), params, level)
+        )
+        if rho != 1.0:  # from_slice scaled the damping with the drive line's m_eq
+            data[-1] = replace(data[-1], damping=data[-1].damping / rho)
     if data[0].size != data[1].size:
         raise ModelParameterError(
             f"drive and coast mesh slices need the same angle grid: {data[0].size} and "
@@ -756,12 +814,13 @@ def static_state(params: Lumped8Parameters, mesh: MeshProvider, omega_p: float =
     Returns
     -------
     Lumped8State
-        ``F = T_p/λp`` (with friction the static balance of
-        :func:`drivetrain.torsional.static_mesh_force`), ``u_p = (−F·n +
+        ``F = T_p/λp`` along the loaded flank's line (with friction the
+        static balance of :func:`drivetrain.torsional.static_mesh_force`, the
+        hook taking ``ρ·F``), ``u_p = (−F·n +
         F_fp)/k_p`` and ``u_g = (F·n − F_fp)/k_g`` per direction with the lumped
         friction force ``F_fp = (T_fp + (N_p/N_g)·T_fg)·t/s_p`` at the given
         speeds (module docstring),
-        ``θg = 0`` and θp such that ``δ = e + e_r ± b + F/k`` on the loaded flank,
+        ``θg = 0`` and θp such that ``δ = e + e_r ± ρ·b + F/k`` on the loaded flank,
         with ``k`` and ``e`` of the first grid point of the mesh slice (as
         :func:`drivetrain.torsional.static_state`).
     """
@@ -779,15 +838,18 @@ def static_state(params: Lumped8Parameters, mesh: MeshProvider, omega_p: float =
         TorsionalState(0.0, 0.0, omega_p, omega_g),
     )
     arm = flank.friction_arm[0]
-    force = static_mesh_force(torque, lp, friction, omega_p, omega_g, arm)
+    rho = params.flank_scale("drive" if on_drive else "coast")
+    # the friction hook acts on the force along the mesh radius, rho times the line's
+    mesh_force = static_mesh_force(torque, lp / rho, friction, omega_p, omega_g, arm)
+    force = mesh_force / rho
     load = -force * n  # on the pinion; the gear gets its opposite
     if friction is not None and loa.sliding is not None:
-        pinion_friction, gear_friction = friction.torques(force, omega_p, omega_g, arm)
+        pinion_friction, gear_friction = friction.torques(mesh_force, omega_p, omega_g, arm)
         ratio = params.pinion_teeth / params.gear_teeth
         load = load + (pinion_friction + ratio * gear_friction) * loa.friction_vector(0)[:3]
     u_p = load / np.asarray(params.pinion_support_stiffness)
     u_g = -load / np.asarray(params.gear_support_stiffness)
-    offset = params.half_backlash if on_drive else -params.half_backlash
+    offset = rho * (params.half_backlash if on_drive else -params.half_backlash)
     theta_p = 0.0
     for _ in range(50):  # the runout depends on θp itself; a contraction for A << λp
         runout = sum(
@@ -952,7 +1014,10 @@ class Lumped8Model:
         force ``(T_fp + (N_p/N_g)·T_fg)·g``.
         """
         p = self.params
-        b = p.half_backlash
+        # half backlash along each flank's line; the friction hook takes the
+        # force along the mesh radius (rho times the force along the line)
+        rho_d, rho_c = p.flank_scale("drive"), p.flank_scale("coast")
+        b_d, b_c = rho_d * p.half_backlash, rho_c * p.half_backlash
         tp, tg = p.pinion_torque, p.gear_torque
         drive, coast = self._flanks
         # (k, dk, e, de, arm, darm) per cell
@@ -971,8 +1036,8 @@ class Lumped8Model:
         # a flank cannot close beyond these displacements (extreme table values and
         # runouts): the law skips its table lookup there
         reach = sum(r.amplitude for r in p.runout)
-        drive_open = min(drive.excitation) - reach + b
-        coast_open = max(coast.excitation) + reach - b
+        drive_open = min(drive.excitation) - reach + b_d
+        coast_open = max(coast.excitation) + reach - b_c
         recording, diagnostics = self._recording, self._diagnostics
         sin = math.sin
         floor = math.floor
@@ -992,20 +1057,20 @@ class Lumped8Model:
                 k, dk, e, de, arm, darm = cells_d[cell]
                 k += u * dk
                 e += u * de
-                approach = delta - e - er - b
+                approach = delta - e - er - b_d
                 if approach > 0.0:
                     fd = k * approach + damping_d * z_t[0]
                     if friction is not None:
-                        tfd, gfd = friction(fd, z_t[jp], z_t[jg], arm + u * darm)
+                        tfd, gfd = friction(rho_d * fd, z_t[jp], z_t[jg], arm + u * darm)
             if c_delta < coast_open or record:
                 c_k, c_dk, c_e, c_de, c_arm, c_darm = cells_c[cell]
                 c_k += u * c_dk
                 c_e += u * c_de
-                c_approach = c_e + er - b - c_delta
+                c_approach = c_e + er - b_c - c_delta
                 if c_approach > 0.0:
                     fc = damping_c * z_t[jc] - c_k * c_approach
                     if friction is not None:
-                        tfc, gfc = friction(fc, z_t[jp], z_t[jg], c_arm + u * c_darm)
+                        tfc, gfc = friction(rho_c * fc, z_t[jp], z_t[jg], c_arm + u * c_darm)
             tfg = gfd + gfc
             if shared:
                 out = [-fd - fc, tp + tfd + tfc, tfg - tg, *padding]

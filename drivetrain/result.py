@@ -323,7 +323,12 @@ class Result:
         dict
             ``scenario``, ``status``, ``message``, ``simulated_s``, ``steps``,
             ``wall_s``, ``vehicle_speed_max_kmh``,
-            ``speed_tracking_error_max_kmh``, ``dte_rms_m`` (RMS of the DTE
+            ``speed_tracking_error_max_kmh`` (pointwise),
+            ``speed_trace_band_margin_kmh``, ``speed_trace_excursions`` and
+            ``speed_trace_excursion_longest_s`` (the ±2 km/h, ±1 s band of
+            the chassis-dynamometer tests,
+            :func:`drivetrain.analysis.speed_trace_band`; margin < 0 outside),
+            ``dte_rms_m`` (RMS of the DTE
             including its static part), ``dte_fluctuation_rms_m`` (RMS about
             its mean), ``mesh_force_mean_N``, ``mesh_frequency_max_Hz``,
             ``mesh_efficiency_mean`` (1 − friction work / pinion input work),
@@ -344,6 +349,9 @@ class Result:
             "wall_s": float(attrs.get("wall_s", math.nan)),
             "vehicle_speed_max_kmh": None,
             "speed_tracking_error_max_kmh": None,
+            "speed_trace_band_margin_kmh": None,
+            "speed_trace_excursions": None,
+            "speed_trace_excursion_longest_s": None,
             "dte_rms_m": None,
             "dte_fluctuation_rms_m": None,
             "mesh_force_mean_N": None,
@@ -360,6 +368,13 @@ class Result:
             if "target_speed" in ds:
                 error = np.abs(speed - ds["target_speed"].values)
                 out["speed_tracking_error_max_kmh"] = _optional(3.6 * np.nanmax(error))
+                if t.size >= 2 and np.all(np.isfinite(error)):
+                    from drivetrain.analysis import speed_trace_band
+
+                    band = speed_trace_band(t, speed, ds["target_speed"].values)
+                    out["speed_trace_band_margin_kmh"] = 3.6 * band.margin
+                    out["speed_trace_excursions"] = int(len(band.excursions))
+                    out["speed_trace_excursion_longest_s"] = band.longest
         dte = ds["dte"].values
         out["dte_rms_m"] = _optional(np.sqrt(np.mean(dte**2)))
         out["dte_fluctuation_rms_m"] = _optional(np.std(dte))

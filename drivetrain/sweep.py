@@ -243,7 +243,10 @@ def lumped8_parameters(scenario, table, spec: Lumped8Spec = Lumped8Spec(), *, to
         scenario (:func:`drivetrain.simulation.torsional_parameters`: the gear
         side carries the reflected vehicle, so both models share the
         rigid-support limit); lines of action of both flanks at the axle's
-        mean point with the table's ``λp``; supports of
+        mean point, each with the table's radius of the flank
+        (``MeshTable.rotation_radius``; ``mesh_radius`` the table's ``λp``,
+        along which it stores both flanks), so the coast flank meshes on its
+        own line with the physical normal force; supports of
         :func:`support_stiffness` (drive flank) with ``spec``'s damping ratio;
         no runout; the torques and the flank friction are set per operating
         point (:func:`model_record`).
@@ -276,9 +279,10 @@ def lumped8_parameters(scenario, table, spec: Lumped8Spec = Lumped8Spec(), *, to
         pinion_teeth=table.pinion_teeth,
         gear_teeth=table.gear_teeth,
         drive=line_of_action(mp, "drive", table.lambda_p),
-        coast=line_of_action(mp, "coast", table.lambda_p),
+        coast=line_of_action(mp, "coast", table.rotation_radius("coast")),
         half_backlash=torsional.half_backlash,
         damping_ratio=torsional.damping_ratio,
+        mesh_radius=table.lambda_p,
         **supports,
     )
 
@@ -325,9 +329,10 @@ class ModelRecord:
     parameters : dict
         Fields of :class:`~drivetrain.torsional.TorsionalParameters` or of
         :class:`~drivetrain.lumped8.Lumped8Parameters` (without the torques),
-        with ``friction_coefficient`` [-] for the Coulomb friction of the
-        operating point in place of the friction model, in SI, as JSON-ready
-        values.
+        with ``friction_coefficient`` [-] and ``coast_force_scale`` [-] for
+        the Coulomb friction of the operating point in place of the friction
+        model (:class:`~drivetrain.torsional.ConstantFriction`), in SI, as
+        JSON-ready values.
     mesh_table : str
         Name of the packaged table (the gear set's, or the one the scenario names).
     mesh_table_path : str or None
@@ -368,7 +373,8 @@ class ModelRecord:
 
         p = dict(self.parameters)
         mu = p.pop("friction_coefficient")
-        friction = ConstantFriction(mu) if mu > 0.0 else None
+        scale = p.pop("coast_force_scale", 1.0)
+        friction = ConstantFriction(mu, scale) if mu > 0.0 else None
         if self.kind == "torsional":
             return TorsionalParameters(**p, friction=friction)
         from drivetrain.lumped8 import LineOfAction, Lumped8Parameters
@@ -475,6 +481,10 @@ def model_record(
             values.pop(key)
     values.pop("friction")
 
+    # the coefficients are per unit physical normal force: on the coast flank that is
+    # |T_p|/λ_c, λp/λ_c times the models' mesh force (ConstantFriction.for_table)
+    values["coast_force_scale"] = table.lambda_p / table.rotation_radius("coast")
+
     def record_at(mu: float) -> ModelRecord:
         values["friction_coefficient"] = mu
         return ModelRecord(model, dict(values), name, path, table.content_hash)
@@ -574,7 +584,7 @@ class Linearisation(NamedTuple):
 
     system: object  #: drivetrain.modes.LinearSystem
     mesh_vector: np.ndarray  #: h with the mesh deflection δ = h·q [m, m/rad]
-    stiffness: float  #: mean mesh stiffness of the loaded flank [N/m]
+    stiffness: float  #: mean mesh stiffness of the loaded flank along its line of action [N/m]
 
 
 def linear_system(record: ModelRecord, pinion_torque: float) -> Linearisation:
@@ -605,6 +615,7 @@ def linear_system(record: ModelRecord, pinion_torque: float) -> Linearisation:
             stiffness,
         )
     line = params.drive if flank == "drive" else params.coast_line
+    stiffness /= params.flank_scale(flank) ** 2  # along the flank's own line of action
     return Linearisation(lumped8_system(params, stiffness, flank), line.vector(0), stiffness)
 
 

@@ -318,24 +318,42 @@ class ConstantFriction:
     ----------
     coefficient : float [-]
         Friction coefficient μ >= 0.
+    coast_force_scale : float [-]
+        Normal force of the coast flank per unit mesh force ``F < 0`` of the
+        model, ``λp/λ_c`` for a ``contact.MeshTable`` (which stores the coast
+        flank along the drive flank's radius ``λp``, so ``|F| = |T_p|/λp``
+        while the coast flank carries ``|T_p|/λ_c``,
+        ``MeshTable.rotation_radius("coast")``); 1 for a table that gives one
+        line of action for both flanks.
 
     Notes
     -----
-    The friction force μ·|F| acts at the sliding velocity
-    ``v_s = friction_arm·ω_p``; its whole moment is put on the pinion,
-    ``T_fp = -μ·|F|·friction_arm·sign(ω_p)``, ``T_fg = 0``, so the friction
-    power is ``μ·|F|·|v_s| >= 0`` (seed 003 eqs. 14–16 with a constant μ
-    instead of the EHL traction of its eqs. 17–29, which a tribology model
-    replaces through this hook).
+    The friction force μ·W, with the flank's normal force ``W = |F|`` on the
+    drive flank and ``W = coast_force_scale·|F|`` on the coast flank, acts at
+    the sliding velocity ``v_s = friction_arm·ω_p``; its whole moment is put
+    on the pinion, ``T_fp = -μ·W·friction_arm·sign(ω_p)``, ``T_fg = 0``, so
+    the friction power is ``μ·W·|v_s| >= 0`` (seed 003 eqs. 14–16 with a
+    constant μ instead of the EHL traction of its eqs. 17–29, which a
+    tribology model replaces through this hook).
     """
 
     coefficient: float
+    coast_force_scale: float = 1.0
 
     def __post_init__(self):
         _require_non_negative("friction coefficient", self.coefficient)
+        scale = self.coast_force_scale
+        if not (math.isfinite(scale) and scale > 0.0):
+            raise ModelParameterError(f"coast_force_scale = {scale!r}: must be finite and > 0")
+
+    @classmethod
+    def for_table(cls, coefficient: float, table) -> ConstantFriction:
+        """μ on a MeshTable's flanks, each at its own normal force (``coast_force_scale``)."""
+        return cls(coefficient, table.lambda_p / table.rotation_radius("coast"))
 
     def torques(self, force, omega_p, omega_g, friction_arm):
-        moment = self.coefficient * abs(force) * friction_arm
+        load = abs(force) if force >= 0.0 else -force * self.coast_force_scale
+        moment = self.coefficient * load * friction_arm
         return (-moment if omega_p > 0.0 else moment if omega_p < 0.0 else 0.0), 0.0
 
 

@@ -6,7 +6,7 @@ import xarray as xr
 from scipy.signal import find_peaks
 
 from drivetrain import analysis
-from drivetrain.analysis import AnalysisInputError
+from drivetrain.analysis import AnalysisInputError, speed_trace_band
 
 FS = 10_000.0  # [Hz]
 RPM = 2.0 * np.pi / 60.0  # [rad/s] per rpm
@@ -310,3 +310,44 @@ def test_contact_loss_intervals_start_and_end_times():
     intervals = analysis.contact_loss_intervals(flag, t)
     np.testing.assert_allclose(intervals, [[0.2, 0.4], [0.7, 0.9]])
     assert analysis.contact_loss_intervals(np.ones(10, bool), t).shape == (0, 2)
+
+
+# ----------------------------------------------------------- drive-trace tolerance band
+
+
+def test_speed_trace_band_lets_a_speed_lag_an_acceleration_by_up_to_a_second():
+    # trace: 0 -> 10 m/s at 1 m/s^2 (t = 0..10 s), then constant. A speed lagging by
+    # 0.9 s is 0.9 m/s = 3.24 km/h below the trace pointwise, yet inside the +-2 km/h,
+    # +-1 s band (the band's lower edge is the trace 1 s earlier, less 2 km/h).
+    t = np.arange(0.0, 20.0, 0.01)
+    trace = np.clip(t, 0.0, 10.0)
+    inside = speed_trace_band(t, np.clip(t - 0.9, 0.0, 10.0), trace)
+    assert np.max(np.abs(np.clip(t - 0.9, 0.0, 10.0) - trace)) * 3.6 == pytest.approx(3.24)
+    assert inside.excursions.shape == (0, 2) and inside.longest == 0.0
+    assert inside.margin == pytest.approx(2.0 / 3.6, abs=1e-9)  # lag <= 1 s: the full 2 km/h
+    # lagging 2 s: 1 m/s beyond the window's lowest point less 2 km/h = 0.444 m/s outside
+    late = speed_trace_band(t, np.clip(t - 2.0, 0.0, 10.0), trace)
+    assert late.margin == pytest.approx(-(1.0 - 2.0 / 3.6), abs=1e-9)
+    assert len(late.excursions) == 1
+    start, end = late.excursions[0]
+    # outside from when the still standing speed falls 2 km/h below the trace 1 s
+    # earlier (t = 1 + 0.556 s) until the lagging speed is within 2 km/h of the plateau
+    # (t = 12 - 0.556 s)
+    assert start == pytest.approx(1.0 + 2.0 / 3.6, abs=0.06)
+    assert end == pytest.approx(12.0 - 2.0 / 3.6, abs=0.06)
+    assert late.longest == pytest.approx(end - start)
+
+
+def test_speed_trace_band_flags_a_speed_above_the_trace_and_rejects_bad_input():
+    t = np.linspace(0.0, 10.0, 1001)
+    trace = np.full_like(t, 15.0)
+    speed = trace + np.where((t > 4.0) & (t < 5.0), 1.0, 0.0)  # 3.6 km/h too fast for 1 s
+    band = speed_trace_band(t, speed, trace)
+    assert band.margin == pytest.approx(2.0 / 3.6 - 1.0, abs=1e-9)
+    assert len(band.excursions) == 1 and band.longest == pytest.approx(1.0, abs=0.06)
+    with pytest.raises(AnalysisInputError, match="speed_tolerance = -1"):
+        speed_trace_band(t, speed, trace, speed_tolerance=-1.0)
+    with pytest.raises(AnalysisInputError, match="must be equal 1-D"):
+        speed_trace_band(t, speed[:-1], trace)
+    with pytest.raises(AnalysisInputError, match="increase strictly"):
+        speed_trace_band(t[::-1], speed, trace)

@@ -326,9 +326,12 @@ def test_scenario_friction_table_selects_the_hook_and_round_trips(tmp_path):
     again.write_text(scenario.to_toml())
     assert load_scenario(again).model == scenario.model
     assert isinstance(scenario_friction(scenario.model, TABLE), LubricatedFriction)
-    # without the table: the constant coefficient on the mesh table's friction arm
+    # without the table: the constant coefficient on the mesh table's friction arm, each
+    # flank at its own normal force (coast: |T_p|/r_coast, lambda_p/r_coast per unit F)
     default = load_scenario("seed003_acceleration_short").model
-    assert scenario_friction(default, TABLE) == ConstantFriction(0.05)
+    constant = scenario_friction(default, TABLE)
+    assert constant == ConstantFriction(0.05, TABLE.lambda_p / TABLE.rotation_radius("coast"))
+    assert constant.coast_force_scale > 1.0
 
 
 # ---------------------------------------------------------------------------

@@ -9,6 +9,7 @@ of the flank friction (sliding direction, static balance, moment about the
 pinion axis, friction power, energy balance) and bad input.
 """
 
+import dataclasses
 import math
 import types
 
@@ -628,3 +629,103 @@ def test_energy_balance_with_flank_friction_closes():
     assert np.ptp(np.linalg.norm(translational, axis=1)) > 1.0  # the friction force vibrates
     assert loss[-1] > 5.0  # about 0.08 * 2300 N * 12 mm * 250 rad/s * 0.02 s = 11 J
     assert np.ptp(total) < 1e-5 * np.ptp(kinetic)
+
+
+# ------------------------------------------------- the coast flank on its own line of action
+
+RHO = 0.935  # coast mean-point radius over the drive's (19.96 / 21.35 mm on the 13:36 set)
+
+
+@pytest.mark.parametrize("friction", [None, ConstantFriction(0.08)])
+def test_coast_flank_on_its_own_radius_keeps_the_torsional_limit_with_the_physical_force(
+    friction,
+):
+    # A MeshTable stores the coast flank along the drive flank's radius LP. Meshed on
+    # its own line (radius RHO*LP) with the slice scaled by flank_scale, the 8-DOF model
+    # with stiff supports must keep the torsional model's relative rotation and friction
+    # loss (the torsional mesh stiffness k*LP^2 is the flank's), while its line carries
+    # the physical normal force T/(RHO*LP), 1/RHO times the torsional model's T/LP.
+    torque, mesh_hz = -60.0, 300.0
+    stiffness = K0 * (1 + 0.2 * np.cos(PHASE) + 0.05 * np.sin(2 * PHASE))
+    excitation = 3e-6 * np.sin(PHASE + 0.4)
+    arm = 4e-3 * (1.0 + 0.5 * np.cos(PHASE))
+    mesh = FixedMesh(mesh_slice(stiffness), mesh_slice(stiffness, excitation, arm))
+    omega = 2 * math.pi * mesh_hz / NP
+    settings = IntegrationSettings(step_s=1e-6, store_period_s=2e-5, dte_bound_m=1e-3)
+    common = dict(half_backlash=20e-6, damping_ratio=0.04, friction=friction)
+    torsional = TorsionalParameters(IP, IG, LP, LG, NP, NG, **common)
+    inputs = TorsionalInputs(torque, torque * NG / NP)
+    reference = run_model(
+        TorsionalModel(
+            torsional,
+            mesh,
+            lambda t, s: inputs,
+            torsional_static_state(torsional, mesh, torque, omega),
+            settings,
+        ),
+        0.02,
+    ).ds
+    rigid = 1e3 * K0
+    lumped = params(
+        coast=LineOfAction(COAST_NORMAL, RHO * LP, RHO * LG, "coast"),
+        mesh_radius=LP,
+        pinion_support_stiffness=(rigid,) * 3,
+        gear_support_stiffness=(rigid,) * 3,
+        pinion_support_damping=(5e3,) * 3,
+        gear_support_damping=(5e3,) * 3,
+        pinion_torque=torque,
+        gear_torque=torque * NG / NP,
+        **common,
+    )
+    assert lumped.flank_scale("coast") == pytest.approx(RHO, rel=1e-12)
+    assert lumped.flank_scale("drive") == 1.0
+    ds = Lumped8Model(lumped, mesh, static_state(lumped, mesh, omega), settings).run(0.02).ds
+    # relative rotation theta_p - (N_g/N_p) theta_g: the torsional DTE over LP
+    rotation = ds.pinion_angle.values - NG / NP * ds.gear_angle.values
+    rotation_ref = reference.pinion_angle.values - NG / NP * reference.gear_angle.values
+    assert np.std(rotation_ref) > 1e-6 / LP
+    assert np.std(rotation) == pytest.approx(np.std(rotation_ref), rel=0.01)
+    assert np.mean(rotation) == pytest.approx(np.mean(rotation_ref), rel=0.01)
+    # the DTE along the coast line is RHO times the torsional one (same rotation)
+    assert np.std(ds.dte.values) == pytest.approx(RHO * np.std(reference.dte.values), rel=0.01)
+    force, force_ref = ds.mesh_force.values.mean(), reference.mesh_force.values.mean()
+    # (T + T_fp)/LP with friction, the friction torque adding 1.3 % on the coast flank
+    assert force_ref == pytest.approx(torque / LP, rel=0.02)
+    assert force == pytest.approx(force_ref / RHO, rel=0.01)
+    loss, loss_ref = np.mean(ds.friction_power.values), np.mean(reference.friction_power.values)
+    if friction is None:
+        assert loss == loss_ref == 0.0
+    else:
+        assert loss_ref > 50.0
+        assert loss == pytest.approx(loss_ref, rel=0.01)
+
+
+def test_coast_support_force_of_a_computed_table_is_the_physical_normal_force():
+    # the sweep's 8-DOF parameters from the packaged 13:36 table: on the coast flank the
+    # supports carry |T|/r_coast along the coast line (r_coast = 19.96 mm, not the drive
+    # flank's 21.35 mm that the table stores both flanks along: 7 % more force)
+    from contact.tables import load_default
+    from drivetrain.sweep import Lumped8Spec, lumped8_parameters
+    from scenarios import load_scenario
+
+    scenario = load_scenario("seed003_acceleration")
+    table = load_default(scenario.gearset)
+    base = lumped8_parameters(scenario, table, Lumped8Spec())
+    torque = -200.0
+    p = dataclasses.replace(base, pinion_torque=torque, gear_torque=torque * NG / NP)
+    radius = table.rotation_radius("coast")
+    assert radius == pytest.approx(0.01996, abs=1e-5)
+    assert table.lambda_p == pytest.approx(0.02135, abs=1e-5)
+    assert p.coast_line.lambda_p[0] == pytest.approx(radius, rel=1e-12)
+    state = static_state(p, table)
+    u_p = np.array(state.q[:3])
+    support = u_p * np.array(p.pinion_support_stiffness)
+    np.testing.assert_allclose(support, -(torque / radius) * p.coast_line.normal[0], rtol=1e-9)
+    # the mesh spring along the coast line is the table's stiffness times (lambda_p/r_coast)^2
+    from drivetrain.lumped8 import _mesh_slices
+
+    _, coast = _mesh_slices(p, table)
+    k_table = table.angle_slice(abs(torque), "coast").stiffness
+    np.testing.assert_allclose(
+        coast.stiffness, k_table * (table.lambda_p / radius) ** 2, rtol=1e-12
+    )

@@ -18,6 +18,9 @@ SUMMARY_KEYS = {
     "wall_s",
     "vehicle_speed_max_kmh",
     "speed_tracking_error_max_kmh",
+    "speed_trace_band_margin_kmh",
+    "speed_trace_excursions",
+    "speed_trace_excursion_longest_s",
     "dte_rms_m",
     "dte_fluctuation_rms_m",
     "mesh_force_mean_N",
@@ -115,6 +118,11 @@ def test_summary_figures_match_the_analytic_channels():
     assert summary["simulated_s"] == 1.0
     assert summary["vehicle_speed_max_kmh"] == pytest.approx(39.6)
     assert summary["speed_tracking_error_max_kmh"] == pytest.approx(1.8, rel=1e-4)
+    # the +-1 s window spans the whole 1 s record: band 10 - 2/3.6 ... 11 + 2/3.6 m/s, and
+    # the speed 10 + t touches its inner limits (2 km/h away) at both ends
+    assert summary["speed_trace_band_margin_kmh"] == pytest.approx(2.0, abs=1e-9)
+    assert summary["speed_trace_excursions"] == 0
+    assert summary["speed_trace_excursion_longest_s"] == 0.0
     assert summary["dte_rms_m"] == pytest.approx(3e-6 / math.sqrt(2), rel=1e-3)
     assert summary["mesh_force_mean_N"] == pytest.approx(2000.0, rel=1e-3)
     assert summary["mesh_frequency_max_Hz"] == pytest.approx(13 * 150 / (2 * math.pi))

@@ -376,3 +376,29 @@ def test_pinion_torque_work_equals_the_integral_of_the_rippled_torque(ratio):
     work = pinion_torque_work(start, end, torque, ratio, offset, orders)
     assert work == pytest.approx(expected, rel=1e-11)
     assert pinion_torque_work(start, start, torque, ratio, offset, orders) == 0.0
+
+
+def test_constant_friction_loads_each_flank_with_its_own_normal_force():
+    # A MeshTable gives the mesh force F = T_p/lambda_p on both flanks, while the coast
+    # flank carries T_p/r_coast (its own mean-point radius, 19.96 against 21.35 mm on
+    # the 13:36 set): Coulomb's loss mu*W*|v_s| must use that W on the coast flank.
+    from contact.tables import load_default
+
+    table = load_default("mohammadpour2014_13x36")
+    mu, arm, omega = 0.06, 5e-3, 200.0
+    friction = ConstantFriction.for_table(mu, table)
+    scale = table.lambda_p / table.rotation_radius("coast")
+    assert scale == pytest.approx(0.021351 / 0.019960, rel=1e-4)
+    drive_force, coast_force = 100.0 / table.lambda_p, -100.0 / table.lambda_p
+    t_fp, t_fg = friction.torques(drive_force, omega, omega * NP / NG, arm)
+    assert (t_fp, t_fg) == (pytest.approx(-mu * drive_force * arm, rel=1e-15), 0.0)
+    t_fp, _ = friction.torques(coast_force, omega, omega * NP / NG, arm)
+    coast_load = 100.0 / table.rotation_radius("coast")
+    assert -t_fp * omega == pytest.approx(mu * coast_load * arm * omega, rel=1e-12)
+    # the plain coefficient keeps one normal force for both flanks
+    assert ConstantFriction(mu).torques(coast_force, omega, 0.0, arm)[0] == pytest.approx(
+        -mu * 100.0 / table.lambda_p * arm, rel=1e-15
+    )
+    for bad in (0.0, -1.0, math.inf, math.nan):
+        with pytest.raises(ModelParameterError, match="coast_force_scale"):
+            ConstantFriction(mu, bad)
