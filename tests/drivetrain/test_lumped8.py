@@ -102,19 +102,15 @@ def params(**overrides):
     return Lumped8Parameters(**values)
 
 
-@pytest.mark.parametrize(
-    "friction, lines",
-    [(None, {}), (ConstantFriction(0.08), {}), (ConstantFriction(0.08), mean_point_lines())],
-)
-def test_stiff_supports_reproduce_the_torsional_dte_within_one_percent(friction, lines):
-    # with flank friction both models take the same friction torques (arm varying with
-    # the mesh phase): the DTE and the friction loss agree as well, also when the
-    # friction force acts on the (stiff) supports
-    torque, mesh_hz = 60.0, 300.0
-    stiffness = K0 * (1 + 0.2 * np.cos(PHASE) + 0.05 * np.sin(2 * PHASE))
-    excitation = 3e-6 * np.sin(PHASE + 0.4)
-    arm = 4e-3 * (1.0 + 0.5 * np.cos(PHASE))
-    mesh = FixedMesh(mesh_slice(stiffness, excitation, arm))
+def stiff_support_runs(torque, friction, mesh=None, **overrides):
+    """The torsional model and the 8-DOF model with very stiff supports, 20 ms at 300 Hz mesh.
+
+    Stiffness, TE and friction arm vary over the mesh period; returns ``(ds, reference,
+    lumped)``: the 8-DOF result, the torsional one and the 8-DOF parameters.
+    """
+    mesh_hz = 300.0
+    if mesh is None:
+        mesh = FixedMesh(mesh_slice(VARYING_STIFFNESS, VARYING_TE, VARYING_ARM))
     omega = 2 * math.pi * mesh_hz / NP
     settings = IntegrationSettings(step_s=1e-6, store_period_s=2e-5, dte_bound_m=1e-3)
     common = dict(half_backlash=20e-6, damping_ratio=0.04, friction=friction)
@@ -139,9 +135,27 @@ def test_stiff_supports_reproduce_the_torsional_dte_within_one_percent(friction,
         pinion_torque=torque,
         gear_torque=torque * NG / NP,
         **common,
-        **lines,
+        **overrides,
     )
     ds = Lumped8Model(lumped, mesh, static_state(lumped, mesh, omega), settings).run(0.02).ds
+    return ds, reference, lumped
+
+
+VARYING_STIFFNESS = K0 * (1 + 0.2 * np.cos(PHASE) + 0.05 * np.sin(2 * PHASE))
+VARYING_TE = 3e-6 * np.sin(PHASE + 0.4)
+VARYING_ARM = 4e-3 * (1.0 + 0.5 * np.cos(PHASE))
+
+
+@pytest.mark.parametrize(
+    "friction, lines",
+    [(None, {}), (ConstantFriction(0.08), {}), (ConstantFriction(0.08), mean_point_lines())],
+)
+def test_stiff_supports_reproduce_the_torsional_dte_within_one_percent(friction, lines):
+    # with flank friction both models take the same friction torques (arm varying with
+    # the mesh phase): the DTE and the friction loss agree as well, also when the
+    # friction force acts on the (stiff) supports
+    torque = 60.0
+    ds, reference, lumped = stiff_support_runs(torque, friction, **lines)
     np.testing.assert_allclose(ds.t.values, reference.t.values, atol=1e-12)
     dte, dte_ref = ds.dte.values, reference.dte.values
     assert np.std(dte_ref) > 1e-6  # a dynamic response of the order of the TE
@@ -645,41 +659,16 @@ def test_coast_flank_on_its_own_radius_keeps_the_torsional_limit_with_the_physic
     # with stiff supports must keep the torsional model's relative rotation and friction
     # loss (the torsional mesh stiffness k*LP^2 is the flank's), while its line carries
     # the physical normal force T/(RHO*LP), 1/RHO times the torsional model's T/LP.
-    torque, mesh_hz = -60.0, 300.0
-    stiffness = K0 * (1 + 0.2 * np.cos(PHASE) + 0.05 * np.sin(2 * PHASE))
-    excitation = 3e-6 * np.sin(PHASE + 0.4)
-    arm = 4e-3 * (1.0 + 0.5 * np.cos(PHASE))
-    mesh = FixedMesh(mesh_slice(stiffness), mesh_slice(stiffness, excitation, arm))
-    omega = 2 * math.pi * mesh_hz / NP
-    settings = IntegrationSettings(step_s=1e-6, store_period_s=2e-5, dte_bound_m=1e-3)
-    common = dict(half_backlash=20e-6, damping_ratio=0.04, friction=friction)
-    torsional = TorsionalParameters(IP, IG, LP, LG, NP, NG, **common)
-    inputs = TorsionalInputs(torque, torque * NG / NP)
-    reference = run_model(
-        TorsionalModel(
-            torsional,
-            mesh,
-            lambda t, s: inputs,
-            torsional_static_state(torsional, mesh, torque, omega),
-            settings,
-        ),
-        0.02,
-    ).ds
-    rigid = 1e3 * K0
-    lumped = params(
-        coast=LineOfAction(COAST_NORMAL, RHO * LP, RHO * LG, "coast"),
-        mesh_radius=LP,
-        pinion_support_stiffness=(rigid,) * 3,
-        gear_support_stiffness=(rigid,) * 3,
-        pinion_support_damping=(5e3,) * 3,
-        gear_support_damping=(5e3,) * 3,
-        pinion_torque=torque,
-        gear_torque=torque * NG / NP,
-        **common,
+    torque = -60.0
+    mesh = FixedMesh(
+        mesh_slice(VARYING_STIFFNESS), mesh_slice(VARYING_STIFFNESS, VARYING_TE, VARYING_ARM)
+    )
+    coast = LineOfAction(COAST_NORMAL, RHO * LP, RHO * LG, "coast")
+    ds, reference, lumped = stiff_support_runs(
+        torque, friction, mesh, coast=coast, mesh_radius=LP
     )
     assert lumped.flank_scale("coast") == pytest.approx(RHO, rel=1e-12)
     assert lumped.flank_scale("drive") == 1.0
-    ds = Lumped8Model(lumped, mesh, static_state(lumped, mesh, omega), settings).run(0.02).ds
     # relative rotation theta_p - (N_g/N_p) theta_g: the torsional DTE over LP
     rotation = ds.pinion_angle.values - NG / NP * ds.gear_angle.values
     rotation_ref = reference.pinion_angle.values - NG / NP * reference.gear_angle.values
