@@ -32,6 +32,7 @@ References
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Sequence
 from typing import Any, NamedTuple
 
@@ -978,40 +979,49 @@ def speed_trace_band(
     *,
     speed_tolerance: float = SPEED_TOLERANCE,
     time_tolerance: float = TIME_TOLERANCE,
-    resolution: float = 0.05,
+    resolution: float = 0.01,
 ) -> SpeedTraceBand:
     """Check a driven speed against the tolerance band of its drive-cycle trace.
 
     The band of the chassis-dynamometer tests [6]_: at each time the speed may
     lie between the lowest trace speed within ``±time_tolerance`` less
     ``speed_tolerance`` and the highest one within it plus ``speed_tolerance``
-    (±2 km/h and ±1 s in the WLTP and the NEDC), so a speed that lags an
-    acceleration by up to a second stays inside. GTR 15 accepts excursions
-    during gear changes that last no longer than 1 s each.
+    (±2 km/h and ±1 s for the WLTP and the NEDC), so a speed that lags an
+    acceleration by up to a second stays inside. Both regulations accept
+    brief excursions beyond the band within limits of their own (for
+    example at gear changes); :attr:`SpeedTraceBand.excursions` lists them
+    for that check.
 
     Parameters
     ----------
     t : array_like [s] or Result or xarray.Dataset
-        Sample times, or a result with channels ``t``, ``vehicle_speed`` and
-        ``target_speed``.
+        Sample times (strictly increasing), or a result with channels ``t``,
+        ``vehicle_speed`` and ``target_speed``.
     speed, target : array_like [m/s]
-        Driven speed and trace speed at ``t``.
+        Driven speed and trace speed at ``t`` (finite).
     speed_tolerance : float [m/s]
     time_tolerance : float [s]
     resolution : float [s]
-        Grid on which both are compared (linear interpolation); a multiple
-        of it divides 1 s so the vertices of a 1 Hz schedule lie on it.
+        Step of the grid (whole multiples of it) on which the band's edges
+        are formed from the trace (linearly interpolated); ``time_tolerance``
+        must be a whole multiple of it. The edges are exact at the grid points
+        and interpolated linearly to the samples of ``t``, at each of which
+        the speed is compared with them (for a trace whose acceleration jumps
+        by Δa the edges are within ``resolution·Δa/4`` of the exact ones).
 
     Returns
     -------
     SpeedTraceBand
+        Excursions run from the first sample outside the band to the first
+        sample back inside (the last sample if the record ends outside).
 
     References
     ----------
-    .. [6] UN GTR No. 15 (WLTP), Annex 6, "Speed trace tolerances", and UNECE
-       Regulation No. 83, Annex 4a: ±2 km/h and ±1 s. The WLTP validation
-       report evaluates its tests in the same band (UNECE informal document
-       WLTP-DTP, validation 2: "± 2 km/h, ± 1 s").
+    .. [6] UN GTR No. 15 (WLTP), Annex 6, speed trace tolerances, and UNECE
+       Regulation No. 83, Annex 4a: ±2 km/h in speed and ±1 s in time. The
+       validation tests of the WLTP were evaluated in this band (WLTP DTP
+       sub-group, report on the validation phase 2, tolerance bands
+       "± 3 km/h, ± 1 s" and "± 2 km/h, ± 1 s").
     """
     from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
@@ -1028,6 +1038,9 @@ def speed_trace_band(
             f"t {t.shape}, speed {speed.shape} and target {target.shape} must be equal 1-D "
             "with at least 2 samples"
         )
+    for name, values in (("t", t), ("speed", speed), ("target", target)):
+        if not np.all(np.isfinite(values)):
+            raise AnalysisInputError(f"{name} has non-finite values; all must be finite")
     if np.any(np.diff(t) <= 0.0):
         raise AnalysisInputError("t must increase strictly")
     for name, value in (
@@ -1038,18 +1051,23 @@ def speed_trace_band(
         if not (np.isfinite(value) and value >= 0.0) or (name == "resolution" and value == 0.0):
             bound = "> 0" if name == "resolution" else ">= 0"
             raise AnalysisInputError(f"{name} = {value!r}: must be finite and {bound}")
-    grid = np.arange(t[0], t[-1] + 0.5 * resolution, resolution)
-    grid = grid[grid <= t[-1]]
-    v = np.interp(grid, t, speed)
-    trace = np.interp(grid, t, target)
-    width = 2 * int(round(time_tolerance / resolution)) + 1
-    lower = minimum_filter1d(trace, width, mode="nearest") - speed_tolerance
-    upper = maximum_filter1d(trace, width, mode="nearest") + speed_tolerance
-    distance = np.minimum(v - lower, upper - v)
+    half = round(time_tolerance / resolution)
+    if abs(half * resolution - time_tolerance) > 1e-9 * max(time_tolerance, resolution):
+        raise AnalysisInputError(
+            f"time_tolerance = {time_tolerance!r} s must be a whole multiple of "
+            f"resolution = {resolution!r} s"
+        )
+    first, last = math.floor(t[0] / resolution), math.ceil(t[-1] / resolution)
+    grid = resolution * np.arange(first, last + 1)
+    trace = np.interp(grid, t, target)  # held at the ends outside [t0, t1]
+    width = 2 * half + 1
+    lower = np.interp(t, grid, minimum_filter1d(trace, width, mode="nearest")) - speed_tolerance
+    upper = np.interp(t, grid, maximum_filter1d(trace, width, mode="nearest")) + speed_tolerance
+    distance = np.minimum(speed - lower, upper - speed)
     outside = np.concatenate(([False], distance < 0.0, [False])).astype(np.int8)
     edges = np.diff(outside)
     starts = np.flatnonzero(edges == 1)
-    ends = np.minimum(np.flatnonzero(edges == -1), grid.size - 1)
-    excursions = np.column_stack((grid[starts], grid[ends])) if starts.size else np.empty((0, 2))
+    ends = np.minimum(np.flatnonzero(edges == -1), t.size - 1)
+    excursions = np.column_stack((t[starts], t[ends])) if starts.size else np.empty((0, 2))
     longest = float(np.max(excursions[:, 1] - excursions[:, 0])) if starts.size else 0.0
     return SpeedTraceBand(float(np.min(distance)), excursions, longest)

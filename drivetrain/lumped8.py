@@ -155,6 +155,7 @@ from drivetrain.torsional import (
     _FlankData,
     _step_friction,
     equivalent_mass,
+    mesh_damping_coefficient,
     static_mesh_force,
 )
 
@@ -479,10 +480,13 @@ class Lumped8Parameters:
     coast : LineOfAction or None
         LOA of the coast flank; None uses the drive flank's.
     half_backlash : float [m]
-        b along the line of action of ``mesh_radius`` (each flank takes ``ρ·b``).
+        b along the line of action (of ``mesh_radius`` when given: each flank
+        then takes ``ρ·b``).
     damping_ratio : float [-]
         ζ of the mesh; ``c = 2ζ·sqrt(k_mean·m_eq)`` with the torsional
-        equivalent mass ``m_eq = 1/(λp²/Ip + λg²/Ig)`` (as the torsional model).
+        equivalent mass ``m_eq = 1/(λ²/Ip + λg²/Ig)`` of the flank's line
+        (``λp``, ``λg`` of the drive line as the torsional model; with
+        ``mesh_radius`` each flank's ``c = c_r/ρ²``, ``c_r`` that of radius r).
     runout : tuple of Runout
     pinion_torque : float [N·m]
         Applied driving torque T_p (positive forward).
@@ -498,9 +502,9 @@ class Lumped8Parameters:
         ``±((T_fp + (N_p/N_g)·T_fg)/s_p)·t`` on the translations (module
         docstring); a refreshed
         model is evaluated once, at the initial state (the inputs are
-        constant). The hook receives the mesh force along ``mesh_radius``
-        (the torsional model's ``F``), so its torques are those of the
-        torsional model on either flank.
+        constant). With ``mesh_radius`` the hook receives the mesh force
+        along it (``ρ·F``, the torsional model's ``F``), so its torques are
+        those of the torsional model on either flank.
     mesh_radius : float or None [m]
         Pinion rotation radius ``r`` along which the mesh slices give the
         stiffness and excitation and ``half_backlash`` is given (a
@@ -511,7 +515,7 @@ class Lumped8Parameters:
         and half backlash ``ρ·e``, ``ρ·b``, mesh damping ``c/ρ²``. Its
         torsional action (``k·r²`` per unit relative rotation) is unchanged,
         and the force along its line is the physical normal force ``T/λ_f``.
-        None: the drive line's mean ``λp`` (no scaling of the drive flank).
+        None: each flank's slice is along its own line (``ρ = 1``).
     """
 
     pinion_mass: float
@@ -579,14 +583,15 @@ class Lumped8Parameters:
         Returns
         -------
         float
-            1 for the drive flank when ``mesh_radius`` is None; the slice of
-            the flank is scaled by it (class docstring).
+            1 when ``mesh_radius`` is None; the slice of the flank is scaled
+            by it (class docstring).
         """
         if flank not in ("drive", "coast"):
             raise ModelParameterError(f"flank = {flank!r}: 'drive' or 'coast'")
+        if self.mesh_radius is None:
+            return 1.0
         line = self.drive if flank == "drive" else self.coast_line
-        radius = self.lambda_p if self.mesh_radius is None else self.mesh_radius
-        return float(np.mean(line.lambda_p)) / radius
+        return float(np.mean(line.lambda_p)) / self.mesh_radius
 
     @property
     def lambda_p(self) -> float:
@@ -774,7 +779,8 @@ def _mesh_slices(params: Lumped8Parameters, mesh: MeshProvider) -> tuple[_FlankD
     """Drive and coast slices at the applied pinion torque (clamped to the table range).
 
     Each on its own line of action (``Lumped8Parameters.flank_scale``): stiffness,
-    excitation and mesh damping of the flank's line.
+    excitation and mesh damping of the flank's line, the damping
+    ``2ζ·sqrt(k_mean·m_eq)`` with the equivalent mass of that line's radii.
     """
     torque = abs(params.pinion_torque)
     data = []
@@ -788,11 +794,19 @@ def _mesh_slices(params: Lumped8Parameters, mesh: MeshProvider) -> tuple[_FlankD
                 stacklevel=3,
             )
         rho = params.flank_scale(flank)
-        data.append(
-            _FlankData.from_slice(_ScaledSlice(mesh.angle_slice(level, flank), rho), params, level)
+        flank_data = _FlankData.from_slice(
+            _ScaledSlice(mesh.angle_slice(level, flank), rho), params, level
         )
-        if rho != 1.0:  # from_slice scaled the damping with the drive line's m_eq
-            data[-1] = replace(data[-1], damping=data[-1].damping / rho)
+        line = params.drive if flank == "drive" else params.coast_line
+        mass = equivalent_mass(
+            params.pinion_inertia,
+            params.gear_inertia,
+            float(np.mean(line.lambda_p)),
+            float(np.mean(line.lambda_g)),
+        )
+        stiffness = float(np.mean(flank_data.stiffness))
+        damping = float(mesh_damping_coefficient(params.damping_ratio, stiffness, mass))
+        data.append(replace(flank_data, damping=damping))
     if data[0].size != data[1].size:
         raise ModelParameterError(
             f"drive and coast mesh slices need the same angle grid: {data[0].size} and "
@@ -814,7 +828,7 @@ def static_state(params: Lumped8Parameters, mesh: MeshProvider, omega_p: float =
     Returns
     -------
     Lumped8State
-        ``F = T_p/λp`` along the loaded flank's line (with friction the
+        ``F = T_p/λ_f`` along the loaded flank's line of radius ``λ_f`` (with friction the
         static balance of :func:`drivetrain.torsional.static_mesh_force`, the
         hook taking ``ρ·F``), ``u_p = (−F·n +
         F_fp)/k_p`` and ``u_g = (F·n − F_fp)/k_g`` per direction with the lumped
@@ -1238,9 +1252,11 @@ class Lumped8Model:
         Returns
         -------
         drivetrain.result.Result
-            Channels ``dte`` (δ of the loaded flank, the torsional model's
-            quantity), ``transmission_error``, ``mesh_force``, ``mesh_stiffness``,
-            ``excitation_te``, ``mesh_approach``, ``in_contact``, angles and
+            Channels ``dte`` (δ of the loaded flank along its own line: the
+            torsional model's quantity on the drive flank, ρ times it on a coast
+            line scaled by ``mesh_radius``), ``transmission_error``,
+            ``mesh_force``, ``mesh_stiffness``, ``excitation_te``,
+            ``mesh_approach`` (all along the loaded flank's line), ``in_contact``, angles and
             speeds, applied torques, and those of :data:`LUMPED8_CHANNELS`
             (centre displacements, support forces, mesh-point accelerations
             along the LOA). Attributes include ``loa_acceleration_rms_mps2``,
@@ -1372,6 +1388,8 @@ class Lumped8Model:
             "gear_support_damping_Ns_per_m": list(p.gear_support_damping),
             "lambda_p_m": p.lambda_p,
             "lambda_g_m": p.lambda_g,
+            "coast_lambda_p_m": float(np.mean(p.coast_line.lambda_p)),
+            "mesh_radius_m": math.nan if p.mesh_radius is None else p.mesh_radius,
             "pinion_teeth": p.pinion_teeth,
             "gear_teeth": p.gear_teeth,
             "half_backlash_m": p.half_backlash,

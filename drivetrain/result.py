@@ -368,10 +368,13 @@ class Result:
             if "target_speed" in ds:
                 error = np.abs(speed - ds["target_speed"].values)
                 out["speed_tracking_error_max_kmh"] = _optional(3.6 * np.nanmax(error))
-                if t.size >= 2 and np.all(np.isfinite(error)):
-                    from drivetrain.analysis import speed_trace_band
+                from drivetrain.analysis import AnalysisInputError, speed_trace_band
 
+                try:
                     band = speed_trace_band(t, speed, ds["target_speed"].values)
+                except AnalysisInputError:  # too short, non-finite or unordered samples
+                    band = None
+                if band is not None:
                     out["speed_trace_band_margin_kmh"] = 3.6 * band.margin
                     out["speed_trace_excursions"] = int(len(band.excursions))
                     out["speed_trace_excursion_longest_s"] = band.longest

@@ -397,7 +397,15 @@ def _check_model(kind: str) -> None:
         raise unknown_name_error("sweep model", kind, SWEEP_MODELS)
 
 
-def coulomb_coefficient(friction, pinion_speed: float, pinion_torque: float, lambda_p: float):
+def coulomb_coefficient(
+    friction,
+    pinion_speed: float,
+    pinion_torque: float,
+    lambda_p: float,
+    *,
+    friction_arm: float | None = None,
+    coast_force_scale: float = 1.0,
+):
     """Coulomb coefficient of a scenario's flank-friction model at a steady operating point.
 
     Parameters
@@ -407,16 +415,28 @@ def coulomb_coefficient(friction, pinion_speed: float, pinion_torque: float, lam
     pinion_speed : float [rad/s]
     pinion_torque : float [N·m]
     lambda_p : float [m]
-        Pinion rotation radius: the normal force is ``|T_p|/λ_p``.
+        Pinion rotation radius: the models' mesh force is ``|T_p|/λ_p``.
+    friction_arm : float or None [m]
+        Mean sliding speed per unit pinion speed of the mesh table on the
+        loaded flank at ``|pinion_torque|``, the arm with which
+        :class:`~drivetrain.torsional.ConstantFriction` will apply the
+        coefficient; None gives the lubricated hook's own effective
+        coefficient (its flank kinematics).
+    coast_force_scale : float [-]
+        Normal force per unit mesh force on the coast flank, that of the
+        ``ConstantFriction`` that will apply the coefficient.
 
     Returns
     -------
     float [-]
-        The constant coefficient, or for a lubricated model the power-equivalent
-        coefficient of :meth:`drivetrain.friction.LubricatedFriction.moments` at
-        the point (its own force and speed floors apply). A sweep point holds
-        speed and torque, so the value a lubricated hook would refresh to stays
-        the same over the run.
+        The constant coefficient; for a lubricated model with ``friction_arm``
+        the coefficient with which ``ConstantFriction(μ, coast_force_scale)``
+        on that arm dissipates the power of
+        :meth:`drivetrain.friction.LubricatedFriction.moments` at the point
+        (``P/(W·arm·ω_p)``, W the normal force of the loaded flank; its force
+        and speed floors apply), else the hook's effective coefficient. A
+        sweep point holds speed and torque, so the value a lubricated hook
+        would refresh to stays the same over the run.
     """
     from drivetrain.friction import LubricatedFriction, loaded_flank
     from drivetrain.torsional import ConstantFriction
@@ -428,12 +448,29 @@ def coulomb_coefficient(friction, pinion_speed: float, pinion_torque: float, lam
     if isinstance(friction, LubricatedFriction):
         force = max(abs(pinion_torque) / lambda_p, friction.minimum_force)
         speed = max(abs(pinion_speed), friction.minimum_speed)
-        # the coefficient at the loaded flank's physical normal force
-        return float(friction.moments(force, speed, loaded_flank(pinion_torque)).coefficient)
+        flank = loaded_flank(pinion_torque)
+        moments = friction.moments(force, speed, flank)
+        if friction_arm is None:  # the coefficient at the loaded flank's physical normal force
+            return float(moments.coefficient)
+        power = force * abs(moments.pinion_arm * speed - moments.gear_arm * speed / friction.gear_ratio)
+        load = force * (coast_force_scale if flank == "coast" else 1.0)
+        return float(power / (load * friction_arm * speed)) if friction_arm > 0.0 else 0.0
     raise SweepInputError(
         f"sweeps take Coulomb or lubricated flank friction; the scenario gives "
         f"{type(friction).__name__}"
     )
+
+
+def _coast_force_scale(friction, table) -> float:
+    """``λp/λ_c`` of a friction model (its own radii), else of the mesh table."""
+    from drivetrain.friction import LubricatedFriction
+    from drivetrain.torsional import ConstantFriction
+
+    if isinstance(friction, ConstantFriction):
+        return float(friction.coast_force_scale)
+    if isinstance(friction, LubricatedFriction):
+        return float(friction.lambda_p / friction.coast_lambda_p)
+    return table.lambda_p / table.rotation_radius("coast")
 
 
 def model_record(
@@ -457,7 +494,8 @@ def model_record(
     friction_points : sequence of (float, float), optional
         Operating points ``(pinion speed [rad/s], pinion torque [N·m])``: one
         record per point, each with the torsional model's friction as the
-        Coulomb coefficient at that point (:func:`coulomb_coefficient`).
+        Coulomb coefficient that dissipates its power at that point on the
+        mesh table's friction arm (:func:`coulomb_coefficient`).
 
     Returns
     -------
@@ -482,8 +520,9 @@ def model_record(
     values.pop("friction")
 
     # the coefficients are per unit physical normal force: on the coast flank that is
-    # |T_p|/λ_c, λp/λ_c times the models' mesh force (ConstantFriction.for_table)
-    values["coast_force_scale"] = table.lambda_p / table.rotation_radius("coast")
+    # |T_p|/λ_c, λp/λ_c times the models' mesh force (ConstantFriction.for_table), with
+    # the coast radius the scenario's friction model itself takes
+    values["coast_force_scale"] = _coast_force_scale(params.friction, table)
 
     def record_at(mu: float) -> ModelRecord:
         values["friction_coefficient"] = mu
@@ -492,10 +531,22 @@ def model_record(
     if friction_points is None:
         constant = isinstance(params.friction, ConstantFriction)
         return record_at(params.friction.coefficient if constant else 0.0)
-    return [
-        record_at(coulomb_coefficient(params.friction, float(w), float(t), params.lambda_p))
-        for w, t in friction_points
-    ]
+    records = []
+    for w, t in friction_points:
+        flank = "drive" if t >= 0.0 else "coast"
+        low, high = table.torque_range(flank)
+        level = min(max(abs(float(t)), low), high)
+        arm = float(np.mean(table.angle_slice(level, flank).friction_arm))
+        mu = coulomb_coefficient(
+            params.friction,
+            float(w),
+            float(t),
+            params.lambda_p,
+            friction_arm=arm,
+            coast_force_scale=values["coast_force_scale"],
+        )
+        records.append(record_at(mu))
+    return records
 
 
 @dataclass(frozen=True)

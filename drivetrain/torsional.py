@@ -334,7 +334,10 @@ class ConstantFriction:
     on the pinion, ``T_fp = -μ·W·friction_arm·sign(ω_p)``, ``T_fg = 0``, so
     the friction power is ``μ·W·|v_s| >= 0`` (seed 003 eqs. 14–16 with a
     constant μ instead of the EHL traction of its eqs. 17–29, which a
-    tribology model replaces through this hook).
+    tribology model replaces through this hook). The flank is that of the
+    sign of ``F`` (positive on the drive flank, negative on the coast flank);
+    a damping transient that reverses the force of a loaded flank for a
+    moment takes the other flank's scale.
     """
 
     coefficient: float

@@ -195,6 +195,25 @@ def test_construction_rejects_lambda_ratio_other_than_gear_ratio(table):
         MeshTable(ds)
 
 
+def test_rotation_radius_of_each_flank_and_the_check_of_the_coast_attribute(table):
+    # a computed table gives the coast flank's own mean-point radius (19.96 mm on the
+    # 13x36 set, below the drive flank's 21.35 mm); a table with one line of action for
+    # both flanks (Fourier input) gives lambda_p for both
+    computed = load_default("mohammadpour2014_13x36")
+    assert computed.rotation_radius("drive") == computed.lambda_p
+    assert computed.rotation_radius("coast") == pytest.approx(0.019960, abs=1e-6)
+    assert computed.rotation_radius("coast") < computed.lambda_p
+    assert "coast_rotation_radius_m" not in table.dataset.attrs
+    assert table.rotation_radius("coast") == table.rotation_radius("drive") == table.lambda_p
+    with pytest.raises(SpecError, match="unknown flank 'both'"):
+        table.rotation_radius("both")
+    for bad in (0.0, -0.02, np.inf):
+        ds = table.dataset.copy(deep=True)
+        ds.attrs["coast_rotation_radius_m"] = bad
+        with pytest.raises(SpecError, match=r"coast_rotation_radius_m = .*allowed: finite > 0"):
+            MeshTable(ds)
+
+
 # --------------------------------------------------------------------------- Fourier source
 
 

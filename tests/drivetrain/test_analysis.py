@@ -351,3 +351,18 @@ def test_speed_trace_band_flags_a_speed_above_the_trace_and_rejects_bad_input():
         speed_trace_band(t, speed[:-1], trace)
     with pytest.raises(AnalysisInputError, match="increase strictly"):
         speed_trace_band(t[::-1], speed, trace)
+    with pytest.raises(AnalysisInputError, match="speed has non-finite values"):
+        speed_trace_band(t, np.where(t > 5.0, np.nan, speed), trace)
+    with pytest.raises(AnalysisInputError, match="whole multiple of resolution = 0.3"):
+        speed_trace_band(t, speed, trace, resolution=0.3)
+
+
+def test_speed_trace_band_sees_a_spike_shorter_than_its_grid_step():
+    # a 10 ms, 7 km/h spike in a 1 kHz record: compared at every sample, not on the grid
+    t = np.arange(0.0, 10.0, 1e-3)
+    trace = np.full_like(t, 20.0)
+    spike = (t >= 5.0005) & (t < 5.0105)
+    band = speed_trace_band(t, trace + np.where(spike, 7.0 / 3.6, 0.0), trace, resolution=0.1)
+    assert band.margin == pytest.approx(-5.0 / 3.6, abs=1e-9)
+    assert len(band.excursions) == 1
+    assert band.longest == pytest.approx(0.010, abs=1.5e-3)

@@ -711,10 +711,24 @@ def test_coast_support_force_of_a_computed_table_is_the_physical_normal_force():
     support = u_p * np.array(p.pinion_support_stiffness)
     np.testing.assert_allclose(support, -(torque / radius) * p.coast_line.normal[0], rtol=1e-9)
     # the mesh spring along the coast line is the table's stiffness times (lambda_p/r_coast)^2
+    # and its damping 2 zeta sqrt(k m_eq) with the equivalent mass of the coast line's radii
     from drivetrain.lumped8 import _mesh_slices
+    from drivetrain.sweep import linear_system, model_record
 
-    _, coast = _mesh_slices(p, table)
+    drive, coast = _mesh_slices(p, table)
     k_table = table.angle_slice(abs(torque), "coast").stiffness
     np.testing.assert_allclose(
         coast.stiffness, k_table * (table.lambda_p / radius) ** 2, rtol=1e-12
     )
+    for data, r, flank in ((drive, table.lambda_p, "drive"), (coast, radius, "coast")):
+        mass = 1.0 / (r**2 / p.pinion_inertia + (r * NG / NP) ** 2 / p.gear_inertia)
+        assert data.damping == pytest.approx(
+            2 * p.damping_ratio * math.sqrt(np.mean(data.stiffness) * mass), rel=1e-12
+        ), flank
+    assert p.damping_ratio > 0.0
+    # the sweeps' linearisation of the coast flank uses that spring along the coast line
+    linear = linear_system(model_record(scenario, "lumped8", table), torque)
+    assert linear.stiffness == pytest.approx(
+        np.mean(k_table) * (table.lambda_p / radius) ** 2, rel=1e-12
+    )
+    np.testing.assert_allclose(linear.mesh_vector, p.coast_line.vector(0), rtol=1e-12)

@@ -361,3 +361,40 @@ def test_lubricated_friction_scenario_sweeps_with_the_film_friction_of_each_poin
     assert row["pinion_speed_mean_rpm"] == pytest.approx(1500.0, rel=0.01)
     # the linearised models carry no friction: the modes of nedc are those of its table
     assert model_record(nedc).parameters["friction_coefficient"] == 0.0
+
+
+@pytest.mark.parametrize("torque", [200.0, -200.0])
+def test_lubricated_sweep_point_dissipates_the_power_of_the_lubricated_model(torque):
+    # The Coulomb coefficient of a sweep point stands in for the lubricated hook there:
+    # the sweep's torsional model must dissipate about the power of the torsional model
+    # run with the lubricated hook itself at that speed and torque, on either flank,
+    # although the hook takes its sliding from the blank-data kinematics and the Coulomb
+    # model from the table's friction arm (7 % and 13 % apart on the drive and coast
+    # flanks of the 13x36 table), and the coast flank carries |T|/r_coast. (They differ
+    # by how the friction torque splits between pinion and gear, which shifts the mean
+    # mesh force: about 2 % here; 8 % and 11 % with the hook's own coefficient.)
+    from drivetrain.simulation import run_model
+    from drivetrain.sweep import _run_torsional
+    from drivetrain.torsional import (
+        IntegrationSettings,
+        TorsionalInputs,
+        TorsionalModel,
+        static_state,
+    )
+
+    nedc = load_scenario("nedc")
+    (task,) = speed_sweep(nedc, np.array([1500.0 * RPM]), torque, duration=0.06, settle=0.0)
+    table = task.model.table()
+    lubricated = torsional_parameters(nedc, table)
+    inputs = TorsionalInputs(torque, torque * table.gear_teeth / table.pinion_teeth)
+    settings = IntegrationSettings(
+        step_s=task.step, store_period_s=task.store_period, track_energy=False
+    )
+    start = static_state(lubricated, table, torque, task.pinion_speed)
+    model = TorsionalModel(lubricated, table, lambda t, s: inputs, start, settings)
+    runs = [_run_torsional(task)[0].ds, run_model(model, task.duration).ds]
+    coulomb, reference = (
+        np.mean(ds.friction_power.values[len(ds.t) // 3 :]) for ds in runs
+    )  # past the start transient
+    assert reference > 400.0  # about 540-560 W at 200 N·m and 1500 rpm
+    assert coulomb == pytest.approx(reference, rel=0.03)
