@@ -762,7 +762,7 @@ def _mesh_coordinates(params: Lumped8Parameters) -> tuple[np.ndarray, int]:
 
 
 class _ScaledSlice:
-    """A mesh slice moved onto a line of action of radius ``ρ·r`` (``Lumped8Parameters.mesh_radius``).
+    """A mesh slice moved onto a line of radius ``ρ·r`` (``r``: ``Lumped8Parameters.mesh_radius``).
 
     Stiffness ``k/ρ²``, excitation ``ρ·e``; the friction arm (a sliding
     speed per unit pinion speed) and the angle grid are unchanged.
@@ -1340,6 +1340,7 @@ class Lumped8Model:
             "dte": diagnostics[:, 5],
             "transmission_error": q[:, 7] - q[:, 3] * p.pinion_teeth / p.gear_teeth,
             "mesh_force": diagnostics[:, 0] + diagnostics[:, 1],
+            "normal_force": diagnostics[:, 0] + diagnostics[:, 1],  # each along its own line
             "mesh_stiffness": diagnostics[:, 2],
             "excitation_te": diagnostics[:, 3],
             "mesh_approach": approach,

@@ -40,6 +40,11 @@ CHANNELS: dict[str, tuple[str, str]] = {
         "dynamic transmission error in gear angle, theta_g - (N_p/N_g)*theta_p",
     ),
     "mesh_force": ("N", "mesh force along the line of action"),
+    "normal_force": (
+        "N",
+        "normal force of the loaded flank (> 0 drive, < 0 coast): mesh_force, on the coast "
+        "flank of a MeshTable scaled to its own line of action (lambda_p/coast_lambda_p)",
+    ),
     "mesh_stiffness": ("N/m", "mesh stiffness of the nearer flank"),
     "excitation_te": (
         "m",

@@ -371,6 +371,7 @@ def torsional_parameters(scenario, table) -> TorsionalParameters:
         half_backlash=spec.backlash_half,
         damping_ratio=spec.mesh_damping_ratio,
         friction=scenario_friction(spec, table),
+        coast_lambda_p=table.rotation_radius("coast"),
     )
 
 

@@ -452,7 +452,9 @@ def coulomb_coefficient(
         moments = friction.moments(force, speed, flank)
         if friction_arm is None:  # the coefficient at the loaded flank's physical normal force
             return float(moments.coefficient)
-        power = force * abs(moments.pinion_arm * speed - moments.gear_arm * speed / friction.gear_ratio)
+        power = force * abs(
+            moments.pinion_arm * speed - moments.gear_arm * speed / friction.gear_ratio
+        )
         load = force * (coast_force_scale if flank == "coast" else 1.0)
         return float(power / (load * friction_arm * speed)) if friction_arm > 0.0 else 0.0
     raise SweepInputError(
@@ -940,7 +942,8 @@ def run_task(task: SweepTask) -> dict:
         ``pinion_torque_Nm``, ``mesh_frequency_Hz`` = ``N_p·ω_p/(2π)``),
         statistics over ``t >= settle``: measured mean pinion speed, DTE mean,
         RMS and RMS about the mean [m], mesh force mean, peak, RMS and RMS about
-        the mean [N] (the peak ``mesh_force_max_N`` is the largest magnitude in
+        the mean [N] (the loaded flank's normal force, channel ``normal_force``,
+        in both models; the peak ``mesh_force_max_N`` is the largest magnitude in
         the loading direction: the maximum for ``T >= 0``, drive flank, the
         minimum, most negative, for ``T < 0``, coast flank), RMS about the mean
         of the relative acceleration of the
@@ -976,7 +979,7 @@ def run_task(task: SweepTask) -> dict:
     )
     if window.any():
         dte = ds["dte"].values[window]
-        force = ds["mesh_force"].values[window]
+        force = ds["normal_force"].values[window]  # the loaded flank's, in every model
         accel = acceleration[window]
         peak = np.max(force) if task.pinion_torque >= 0.0 else np.min(force)
         row.update(

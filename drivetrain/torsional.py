@@ -381,6 +381,13 @@ class TorsionalParameters:
         ζ of the mesh mode; ``c = 2·ζ·sqrt(k_mean·m_eq)`` per mesh slice.
     friction : FrictionModel, RefreshedFriction or None
         Flank-friction hook; None is frictionless.
+    coast_lambda_p : float or None [m]
+        Pinion rotation radius at the coast flank's own mean point
+        (``MeshTable.rotation_radius("coast")``) when the mesh slices give
+        the coast flank along ``lambda_p``, as a MeshTable does: the coast
+        flank's normal force is then ``|F|·lambda_p/coast_lambda_p``
+        (channel ``normal_force``); the dynamics do not depend on it. None:
+        ``lambda_p``.
     """
 
     pinion_inertia: float
@@ -392,6 +399,7 @@ class TorsionalParameters:
     half_backlash: float = 0.0
     damping_ratio: float = 0.0
     friction: FrictionModel | RefreshedFriction | None = None
+    coast_lambda_p: float | None = None
 
     def __post_init__(self):
         for name in ("pinion_inertia", "gear_inertia", "lambda_p", "lambda_g"):
@@ -402,6 +410,8 @@ class TorsionalParameters:
                 raise ModelParameterError(f"{name} = {value!r}: must be an integer >= 1")
         _require_non_negative("half_backlash", self.half_backlash)
         _require_non_negative("damping_ratio", self.damping_ratio)
+        if self.coast_lambda_p is not None:
+            _require_positive("coast_lambda_p", self.coast_lambda_p)
         ratio = self.gear_teeth / self.pinion_teeth
         if abs(self.lambda_g / self.lambda_p / ratio - 1.0) > 1e-6:
             raise ModelParameterError(
@@ -413,6 +423,17 @@ class TorsionalParameters:
     def equivalent_mass(self) -> float:
         """Equivalent mass of the mesh mode [kg]."""
         return equivalent_mass(self.pinion_inertia, self.gear_inertia, self.lambda_p, self.lambda_g)
+
+    def normal_force(self, mesh_force):
+        """Normal force of the loaded flank [N] from the mesh force ``F`` [N].
+
+        ``F`` on the drive flank (``F >= 0``), ``F·lambda_p/coast_lambda_p``
+        on the coast flank (negative, like ``F``).
+        """
+        force = np.asarray(mesh_force, dtype=float)
+        if self.coast_lambda_p is None:
+            return force
+        return np.where(force >= 0.0, force, force * (self.lambda_p / self.coast_lambda_p))
 
     @property
     def mesh_period(self) -> float:
@@ -1242,6 +1263,7 @@ class TorsionalModel(TableSlices, StopRequests):
             **{name: diagnostics[:, k] for k, name in enumerate(_DIAGNOSTICS)},
             "road_torque": road[segment_of],
         }
+        channels["normal_force"] = self.params.normal_force(channels["mesh_force"])
         if self.settings.track_energy:
             channels.update(self._input_output_works(q, segment_of))
             for k, name in enumerate(_INTEGRATED_WORKS):

@@ -664,9 +664,7 @@ def test_coast_flank_on_its_own_radius_keeps_the_torsional_limit_with_the_physic
         mesh_slice(VARYING_STIFFNESS), mesh_slice(VARYING_STIFFNESS, VARYING_TE, VARYING_ARM)
     )
     coast = LineOfAction(COAST_NORMAL, RHO * LP, RHO * LG, "coast")
-    ds, reference, lumped = stiff_support_runs(
-        torque, friction, mesh, coast=coast, mesh_radius=LP
-    )
+    ds, reference, lumped = stiff_support_runs(torque, friction, mesh, coast=coast, mesh_radius=LP)
     assert lumped.flank_scale("coast") == pytest.approx(RHO, rel=1e-12)
     assert lumped.flank_scale("drive") == 1.0
     # relative rotation theta_p - (N_g/N_p) theta_g: the torsional DTE over LP

@@ -398,3 +398,33 @@ def test_lubricated_sweep_point_dissipates_the_power_of_the_lubricated_model(tor
     )  # past the start transient
     assert reference > 400.0  # about 540-560 W at 200 N·m and 1500 rpm
     assert coulomb == pytest.approx(reference, rel=0.03)
+
+
+@pytest.mark.parametrize("torque", [200.0, -200.0])
+def test_rows_of_both_models_give_the_loaded_flanks_normal_force(scenario, torque):
+    # the mesh-force statistics of a sweep row are the loaded flank's normal force in the
+    # torsional and the 8-DOF model alike: the static balance T = lambda_p F - T_fp(F) of
+    # the torsional model (Coulomb mu = 0.05 of the scenario on the table's mean friction
+    # arm: about 3 %), times lambda_p/r_coast on the coast flank (21.35/19.96 mm, 7 %)
+    from drivetrain.torsional import ConstantFriction, static_mesh_force
+
+    table = load_default(scenario.gearset)
+    flank = "drive" if torque > 0 else "coast"
+    omega = 2000.0 * RPM
+    arm = float(np.mean(table.angle_slice(abs(torque), flank).friction_arm))
+    friction = ConstantFriction.for_table(0.05, table)
+    mesh_force = static_mesh_force(
+        torque, table.lambda_p, friction, omega, omega * table.pinion_teeth / table.gear_teeth, arm
+    )
+    expected = mesh_force * (1.0 if torque > 0 else table.lambda_p / table.rotation_radius(flank))
+    rows = [
+        run_task(task)
+        for model in ("torsional", "lumped8")
+        for task in speed_sweep(
+            scenario, np.array([omega]), torque, model=model, duration=0.04, settle=0.02
+        )
+    ]
+    for row in rows:
+        assert row["status"] == "success"
+        assert row["mesh_force_mean_N"] == pytest.approx(expected, rel=0.005)
+    assert rows[0]["mesh_force_mean_N"] == pytest.approx(rows[1]["mesh_force_mean_N"], rel=0.001)

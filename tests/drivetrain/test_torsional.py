@@ -402,3 +402,24 @@ def test_constant_friction_loads_each_flank_with_its_own_normal_force():
     for bad in (0.0, -1.0, math.inf, math.nan):
         with pytest.raises(ModelParameterError, match="coast_force_scale"):
             ConstantFriction(mu, bad)
+
+
+@pytest.mark.parametrize("torque", [80.0, -80.0])
+def test_normal_force_channel_is_the_loaded_flanks_own_normal_force(torque):
+    # slices along LAMBDA_P for both flanks (a MeshTable's convention); the coast flank's
+    # own radius is 0.935 LAMBDA_P: quasi-statically its normal force is T/(0.935 LAMBDA_P)
+    # while the mesh force, the generalised force of the model's coordinate, is T/LAMBDA_P
+    coast_radius = 0.935 * LAMBDA_P
+    p = params(damping_ratio=0.2, coast_lambda_p=coast_radius)
+    mesh = FixedMesh(mesh_slice(K0))
+    settings = IntegrationSettings(step_s=1e-5, store_period_s=1e-4)
+    inputs = constant(torque, torque * NG / NP)
+    ds = run_model(
+        TorsionalModel(p, mesh, inputs, static_state(p, mesh, torque, 1.0), settings), 0.02
+    ).ds
+    assert np.mean(ds.mesh_force.values) == pytest.approx(torque / LAMBDA_P, rel=1e-6)
+    expected = torque / (LAMBDA_P if torque > 0 else coast_radius)
+    assert np.mean(ds.normal_force.values) == pytest.approx(expected, rel=1e-6)
+    assert ds.normal_force.attrs["units"] == "N"
+    with pytest.raises(ModelParameterError, match="coast_lambda_p"):
+        params(coast_lambda_p=0.0)
