@@ -61,6 +61,22 @@ def _partial_result(checkpoint, scenario, status: str, message: str):
     return result_from_channels(checkpoint.channels(), attrs, DRIVELINE_CHANNELS)
 
 
+def _resume_command(args: argparse.Namespace, out: Path) -> str:
+    """The ``drivetrain run`` command that continues this run (same inputs and options)."""
+    import shlex
+
+    parts = ["drivetrain", "run"]
+    if args.scenario:
+        parts.append(args.scenario)
+    if args.vehicle:
+        parts += ["--vehicle", args.vehicle]
+    parts += ["--out", str(out)]
+    if args.duration is not None:
+        parts += ["--duration", f"{args.duration:g}"]
+    parts += [flag for flag, on in (("--csv", args.csv), ("--no-plots", args.no_plots)) if on]
+    return shlex.join([*parts, "--resume"])
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     import shutil
 
@@ -81,6 +97,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
             shutil.rmtree(parts, ignore_errors=True)
         checkpoint = Checkpoint(parts, scenario.to_toml())
         if checkpoint.state is not None:
+            end = args.duration
+            if end is not None and checkpoint.resumed_from > end:
+                raise SystemExit(
+                    f"drivetrain: --resume: the checkpoint in {parts} already runs to "
+                    f"t = {checkpoint.resumed_from:.1f} s, beyond --duration {end:g} s; resume "
+                    f"with --duration >= {checkpoint.resumed_from:.1f} (or without it), or "
+                    "start afresh without --resume"
+                )
             print(f"resuming from t = {checkpoint.resumed_from:.1f} s ({parts})")
     elif args.resume:
         print("drivetrain: --resume applies to driveline runs only; starting afresh")
@@ -98,7 +122,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             print(f"drivetrain: {damaged}", file=sys.stderr)
         print(
             f"drivetrain: {message}; wrote the partial result {result_path}; "
-            f"continue with --resume",
+            f"continue with {_resume_command(args, out)}",
             file=sys.stderr,
         )
         return 1
@@ -138,9 +162,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print(_format_summary(summary))
     print(f"wrote {len(written)} files to {out}/ in {wall:.1f} s")
     if result.status == "interrupted" and checkpoint is not None:
-        print(
-            f"interrupted: continue with drivetrain run {args.scenario or ''} --out {out} --resume"
-        )
+        print(f"interrupted: continue with {_resume_command(args, out)}")
     if result.status == "failed":
         print(f"drivetrain: {result.message}", file=sys.stderr)
     return 0 if summary.get("status") == "success" else 1

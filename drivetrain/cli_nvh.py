@@ -460,8 +460,9 @@ def cmd_deflection(args: argparse.Namespace) -> int:
             if name in list_gearsets()
             else str(unknown_name_error("axle", name, DEFAULT_AXLES))
         )
+        stop = "" if reason.endswith(("?", ".")) else "."
         raise CliInputError(
-            f"deflection: {reason}; for another axle give an axle TOML file: "
+            f"deflection: {reason}{stop} For another axle give an axle TOML file: "
             f"`drivetrain deflection {min(DEFAULT_AXLES)} --write-axle axle.toml` writes a "
             "commented template (mean point of the gear set, shafts, bearings, housing seats) "
             "to edit, then run `drivetrain deflection axle.toml`"

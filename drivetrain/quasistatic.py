@@ -328,7 +328,9 @@ def shortfall_intervals(t, shortfall, threshold: float, merge_gap: float = 1.0):
 def _warn_intervals(what: str, intervals, unit: str, scale: float = 1.0) -> None:
     if not intervals:
         return
-    listed = ", ".join(f"{a:.1f}–{b:.1f} s (up to {m * scale:.3g} {unit})" for a, b, m in intervals)
+    listed = ", ".join(
+        f"{a:.1f}–{b:.1f} s (short by up to {m * scale:.3g} {unit})" for a, b, m in intervals
+    )
     warnings.warn(f"{what}: {listed}", CycleFollowingWarning, stacklevel=3)
 
 

@@ -321,9 +321,13 @@ def mesh_table_source(scenario) -> tuple[str, str | None]:
     given = scenario.mesh_table
     if given is None:
         return scenario.gearset, None
-    if not Path(given).exists() and str(given) in list_tables():
-        return str(given), None
-    return scenario.gearset, str(Path(given).resolve())
+    path = Path(given)
+    # a scenario file resolves its paths against its own folder: a packaged name there is
+    # <folder>/<name>, a path that does not exist and whose last part is the name
+    for name in (str(given), path.name):
+        if not path.exists() and not path.suffix and name in list_tables():
+            return name, None
+    return scenario.gearset, str(path.resolve())
 
 
 def load_mesh_table(scenario):
@@ -333,6 +337,17 @@ def load_mesh_table(scenario):
 
     name, path = mesh_table_source(scenario)
     if path is not None:
+        if not Path(path).exists():
+            from scenarios.errors import SpecError
+
+            raise SpecError(
+                "no such MeshTable file",
+                file=scenario.file_of("mesh_table"),
+                key="mesh_table",
+                value=path,
+                allowed="a MeshTable file (.nc) or a packaged table: " + ", ".join(list_tables()),
+                hint=f"`drivetrain tables {scenario.gearset} --out {Path(path).name}` computes one",
+            )
         return MeshTable.load(path)
     if name not in list_tables():
         from scenarios.errors import unknown_name_error

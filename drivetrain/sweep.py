@@ -1267,11 +1267,17 @@ class SweepResult:
 
             ax = Figure(figsize=(7.0, 4.0), layout="constrained").subplots()
         values = self.column(response)
+        name, unit, scale = response, "", 1.0
+        for suffix, (unit_name, factor) in _PLOT_UNITS.items():
+            if response.endswith(suffix):
+                name, unit, scale = response[: -len(suffix)], unit_name, factor
+                break
+        values = values * scale
         if self.variable == "speed":
             x, label = self.column("pinion_speed_rpm"), "pinion speed [rpm]"
         else:
             x, label = self.column("pinion_torque_Nm"), "pinion torque [N·m]"
-        ax.plot(x, values, "o-", ms=3, label=response)
+        ax.plot(x, values, "o-", ms=3, label=name)
         for crossing in self.resonances():
             if crossing["mesh_energy_fraction"] < min_mesh_energy:
                 continue
@@ -1288,10 +1294,21 @@ class SweepResult:
                 color="C3",
             )
         ax.set_xlabel(label)
-        ax.set_ylabel(response)
+        ax.set_ylabel(f"{name} [{unit}]" if unit else name)
         model = self.tasks[0].model.kind
         ax.set_title(f"{self.variable} sweep, {model} model (dashed: predicted resonances)")
         return ax
+
+
+#: Plot units of the row columns by their name suffix: (label, factor from SI).
+_PLOT_UNITS = {
+    "_m": ("µm", 1e6),
+    "_mps2": ("m/s²", 1.0),
+    "_N": ("N", 1.0),
+    "_Hz": ("Hz", 1.0),
+    "_rpm": ("rpm", 1.0),
+    "_s": ("s", 1.0),
+}
 
 
 def _describe(task: SweepTask) -> str:

@@ -150,11 +150,18 @@ def test_crashed_run_keeps_its_samples_and_resumes(straight_run, tmp_path, monke
 
     monkeypatch.setattr(DrivelineModel, "advance", crash_after_ten_seconds)
     assert main([*run, "--no-plots"]) == 1
-    assert "--resume" in capsys.readouterr().err
+    # the hint repeats the run's inputs: resuming without --duration would run the cycle on
+    hint = capsys.readouterr().err
+    assert f"--out {out} --duration {RESUMED_DURATION} --no-plots --resume" in hint
     partial = Result.load(out / "result.nc")
     assert partial.status == "failed" and "simulated crash" in partial.message
     assert partial.ds.t.values[-1] == pytest.approx(10.0)
     monkeypatch.setattr(DrivelineModel, "advance", advance)
+    # a shorter --duration than the checkpoint already holds is refused, nothing is lost
+    shorter = ["run", str(cycle), "--duration", "5", "--out", str(out), "--quiet"]
+    with pytest.raises(SystemExit, match=r"already runs to t = 10.0 s, beyond --duration 5 s"):
+        main([*shorter, "--no-plots", "--resume"])
+    assert (out / "result.parts").exists()
     assert main([*run, "--no-plots", "--resume"]) == 0
     _assert_continues_the_straight_run(out, straight)
 

@@ -193,8 +193,10 @@ def test_cycle_beyond_full_load_warns_with_times_and_shortfall(nedc, loss_map):
     with pytest.warns(CycleFollowingWarning) as record:
         quasi_static_cycle(scenario, TABLE, loss_map)
     messages = [str(w.message) for w in record]
-    assert any(re.search(r"full-load engine torque.*0\.\d–\d\.\d s \(up to", m) for m in messages)
-    assert any(re.search(r"tyre grip.*s \(up to \d", m) for m in messages)
+    assert any(
+        re.search(r"full-load engine torque.*0\.\d–\d\.\d s \(short by up to", m) for m in messages
+    )
+    assert any(re.search(r"tyre grip.*s \(short by up to \d", m) for m in messages)
 
 
 @pytest.mark.parametrize("name", ["nedc", "wltc3b"])

@@ -121,6 +121,24 @@ def test_scenario_mesh_table_may_name_a_packaged_table_or_a_file(tmp_path):
     fourier.save(tmp_path / "table.nc")
     filed = parse_scenario(f'name = "y"\nmesh_table = "{tmp_path / "table.nc"}"\n')
     assert load_mesh_table(filed).content_hash == fourier.content_hash
+    # in a scenario file (whose paths resolve against its folder) a packaged name and a
+    # file name beside it both work; a missing file names the key and the packaged tables
+    (tmp_path / "named.toml").write_text(
+        'name = "z"\nmesh_table = "mohammadpour2014_13x36_seed003"\n'
+    )
+    assert load_mesh_table(load_scenario(tmp_path / "named.toml")).dataset.attrs["source"] == (
+        "fourier"
+    )
+    (tmp_path / "beside.toml").write_text('name = "w"\nmesh_table = "table.nc"\n')
+    beside = load_mesh_table(load_scenario(tmp_path / "beside.toml"))
+    assert beside.content_hash == fourier.content_hash
+    (tmp_path / "missing.toml").write_text('name = "m"\nmesh_table = "nosuch.nc"\n')
+    with pytest.raises(
+        ValueError,
+        match=r"missing.toml.*mesh_table.*no such MeshTable file.*"
+        r"mohammadpour2014_13x36_seed003",
+    ):
+        load_mesh_table(load_scenario(tmp_path / "missing.toml"))
 
 
 @pytest.mark.parametrize("store_rate", [math.inf, math.nan])
