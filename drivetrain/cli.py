@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -247,6 +248,17 @@ _SUBCOMMAND_MODULES: tuple[str, ...] = (
 )
 
 
+def _positive_seconds(text: str) -> float:
+    """An argparse type: a finite time > 0 [s]."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"{text} s: must be a finite time > 0")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="drivetrain",
@@ -275,7 +287,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--out", default="results", help="output folder (default: ./results)")
     run.add_argument(
-        "--duration", type=float, default=None, help="simulate only the first DURATION seconds"
+        "--duration",
+        type=_positive_seconds,
+        default=None,
+        help="simulate only the first DURATION seconds (> 0)",
     )
     run.add_argument("--csv", action="store_true", help="also export result.csv")
     run.add_argument("--no-plots", action="store_true", help="skip the PNG plots")

@@ -75,6 +75,19 @@ def test_unknown_scenario_names_the_closest(capsys, tmp_path):
     assert "seed003_acceleration" in err
 
 
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [("-1", "-1 s: must be a finite time > 0"), ("nan", "nan s"), ("2s", "'2s' is not a number")],
+)
+def test_bad_duration_names_the_option_before_anything_runs(capsys, tmp_path, value, message):
+    with pytest.raises(SystemExit) as stop:
+        main(["run", "nedc", "--duration", value, "--out", str(tmp_path)])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err
+    assert "argument --duration" in err and message in err
+    assert not any(tmp_path.iterdir())  # nothing started
+
+
 def test_nedc_idle_start_prints_n_a_for_the_undefined_quasi_static_differences(capsys, tmp_path):
     # the NEDC idles for its first 11 s: the backward-facing path has no wheel energy and
     # no axle loss there, so the relative differences (dynamic - QS)/QS are undefined
