@@ -507,6 +507,10 @@ def cmd_deflection(args: argparse.Namespace) -> int:
     path = out / "deflection.json"
     path.write_text(json.dumps(summary, indent=2) + "\n")
     (out / "misalignment.toml").write_text(table.to_toml())
+    print(
+        "misalignments with seed 000's names: dP pinion axial, dW gear axial (delta_g in "
+        "misalignment.toml), dY offset (delta_e), dSigma shaft angle"
+    )
     for direction in ("forward", "reverse"):
         table = summary[direction]
         print(f"{direction} ({table['flank']} flank):")
