@@ -516,7 +516,12 @@ def plot_spectrum(
     f_hi = _frequency_limits(tracks, fs)[1] if f_max is None else f_max
     keep = (spectrum.frequency > 0.0) & (spectrum.frequency <= f_hi)
     ax = _new_axes() if ax is None else ax
-    ax.semilogy(spectrum.frequency[keep], spectrum.amplitude[keep], color="C0", lw=0.6)
+    amplitude = spectrum.amplitude[keep]
+    if np.any(amplitude > 0.0):
+        ax.semilogy(spectrum.frequency[keep], amplitude, color="C0", lw=0.6)
+    else:  # a record without any fluctuation (e.g. idling): nothing to put on a log axis
+        ax.plot(spectrum.frequency[keep], amplitude, color="C0", lw=0.6)
+        ax.text(0.5, 0.5, "no fluctuation in the record", transform=ax.transAxes, ha="center")
     if tracks is not None:
         for level, name in enumerate(("fe", "fm", "2fm", "3fm")):
             if name in tracks:
