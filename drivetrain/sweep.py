@@ -1266,13 +1266,13 @@ class SweepResult:
             from matplotlib.figure import Figure
 
             ax = Figure(figsize=(7.0, 4.0), layout="constrained").subplots()
-        values = self.column(response)
-        name, unit, scale = response, "", 1.0
-        for suffix, (unit_name, factor) in _PLOT_UNITS.items():
-            if response.endswith(suffix):
-                name, unit, scale = response[: -len(suffix)], unit_name, factor
-                break
-        values = values * scale
+        from drivetrain.plots import _display
+
+        values, name, unit = self.column(response), response, ""
+        suffix = next((s for s in _COLUMN_UNITS if response.endswith(s)), None)
+        if suffix is not None:  # the plots' display units (µm for lengths)
+            name = response[: -len(suffix)]
+            values, unit = _display(values, _COLUMN_UNITS[suffix])
         if self.variable == "speed":
             x, label = self.column("pinion_speed_rpm"), "pinion speed [rpm]"
         else:
@@ -1300,14 +1300,14 @@ class SweepResult:
         return ax
 
 
-#: Plot units of the row columns by their name suffix: (label, factor from SI).
-_PLOT_UNITS = {
-    "_m": ("µm", 1e6),
-    "_mps2": ("m/s²", 1.0),
-    "_N": ("N", 1.0),
-    "_Hz": ("Hz", 1.0),
-    "_rpm": ("rpm", 1.0),
-    "_s": ("s", 1.0),
+#: SI unit of the row columns by their name suffix (the plots convert for display).
+_COLUMN_UNITS = {
+    "_m": "m",
+    "_mps2": "m/s²",
+    "_N": "N",
+    "_Hz": "Hz",
+    "_rpm": "rpm",
+    "_s": "s",
 }
 
 

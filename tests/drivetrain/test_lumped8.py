@@ -141,6 +141,17 @@ def stiff_support_runs(torque, friction, mesh=None, **overrides):
     return ds, reference, lumped
 
 
+def assert_same_friction_loss(ds, reference, friction):
+    """Mean friction power of the 8-DOF run equals the torsional one's within 1 %."""
+    loss, loss_ref = np.mean(ds.friction_power.values), np.mean(reference.friction_power.values)
+    if friction is None:
+        assert loss == loss_ref == 0.0
+    else:
+        # Coulomb: P = mu |F| arm omega_p, about 0.08 * 60/0.021 N * 4 mm * 145 rad/s = 130 W
+        assert loss_ref > 50.0
+        assert loss == pytest.approx(loss_ref, rel=0.01)
+
+
 VARYING_STIFFNESS = K0 * (1 + 0.2 * np.cos(PHASE) + 0.05 * np.sin(2 * PHASE))
 VARYING_TE = 3e-6 * np.sin(PHASE + 0.4)
 VARYING_ARM = 4e-3 * (1.0 + 0.5 * np.cos(PHASE))
@@ -163,13 +174,8 @@ def test_stiff_supports_reproduce_the_torsional_dte_within_one_percent(friction,
     # pointwise within 2 % of the swing: the residual support compliance (1e-3 of the
     # mesh) detunes the transient of the mesh mode slightly
     assert np.max(np.abs(dte - dte_ref)) < 0.02 * np.ptp(dte_ref)
-    loss, loss_ref = np.mean(ds.friction_power.values), np.mean(reference.friction_power.values)
-    if friction is None:
-        assert loss == loss_ref == 0.0
-    else:
-        # Coulomb: P = mu |F| arm omega_p, about 0.08 * 60/0.021 N * 4 mm * 145 rad/s = 130 W
-        assert loss_ref > 50.0
-        assert loss == pytest.approx(loss_ref, rel=0.01)
+    assert_same_friction_loss(ds, reference, friction)
+    if friction is not None:
         np.testing.assert_allclose(
             ds.friction_torque.values, reference.friction_torque.values, atol=0.02 * 0.08 * torque
         )
@@ -679,12 +685,7 @@ def test_coast_flank_on_its_own_radius_keeps_the_torsional_limit_with_the_physic
     # (T + T_fp)/LP with friction, the friction torque adding 1.3 % on the coast flank
     assert force_ref == pytest.approx(torque / LP, rel=0.02)
     assert force == pytest.approx(force_ref / RHO, rel=0.01)
-    loss, loss_ref = np.mean(ds.friction_power.values), np.mean(reference.friction_power.values)
-    if friction is None:
-        assert loss == loss_ref == 0.0
-    else:
-        assert loss_ref > 50.0
-        assert loss == pytest.approx(loss_ref, rel=0.01)
+    assert_same_friction_loss(ds, reference, friction)
 
 
 def test_coast_support_force_of_a_computed_table_is_the_physical_normal_force():
