@@ -127,7 +127,11 @@ VARIABLES: dict[str, _Variable] = {
     "ry": _Variable(_PAIR, "m", "principal relative radius of curvature along y of the contact"),
     "semi_axis_a": _Variable(_PAIR, "m", "major semi-axis of the Hertz contact ellipse"),
     "semi_axis_b": _Variable(_PAIR, "m", "minor semi-axis of the Hertz contact ellipse"),
-    "max_pressure": _Variable(_PAIR, "Pa", "maximum Hertz pressure"),
+    "max_pressure": _Variable(
+        _PAIR,
+        "Pa",
+        "maximum contact pressure of the pair (Hertz p0, or the largest cell pressure of an LTCA)",
+    ),
 }
 
 #: Per-pair fields with one value per (flank, torque, angle, pair); NaN = pair not in contact.

@@ -1732,6 +1732,8 @@ def _dataset(flanks: Mapping[str, FlankResults], attrs: dict):
             [getter(flanks[f]) if getter else per_pair(flanks[f], name) for f in names]
         )
         data[name] = (spec.dims, stack, {"units": spec.units, "long_name": spec.long_name})
+    # the discretised contact's peak, which exceeds the Hertz p0 of the same load at an edge
+    data["max_pressure"][2]["long_name"] = "largest cell pressure of the pair's loaded contact"
     for name, (units, long_name) in _EXTRA.items():
         stack = np.stack([mesh[name](flanks[f]) for f in names])
         data[name] = (("flank", "torque", "angle"), stack, {"units": units, "long_name": long_name})

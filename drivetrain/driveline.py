@@ -26,7 +26,9 @@ Elements between them (each a template of :class:`scenarios.scenario.DrivelineMo
   torsional damper (:func:`clutch_law`);
 - gearbox and propshaft: ``T_ps = k_ps(θ_d/i_g − θ_p − o) + c_ps(ω_d/i_g − ω_p)``
   with the gearbox efficiency on the input torque; a shift opens the clutch,
-  frees the coupling, synchronises the input (viscous synchroniser) and
+  frees the coupling, synchronises the input (a cone synchroniser: viscous
+  near synchronism, limited to its capacity, which builds up linearly over
+  ``synchroniser_build_up`` from the start of the synchronisation) and
   engages the new ratio with the offset ``o`` set for a continuous (zero)
   propshaft torque;
 - the table-driven hypoid mesh, the mesh law of the torsional model
@@ -192,6 +194,10 @@ GOVERNOR_INTEGRAL_TIME = 0.5
 #: Time constant of the low-pass filter on the propshaft torque that sets the
 #: mesh slice level and the friction operating point [s].
 TORQUE_FILTER_S = 0.05
+#: A gear leaving mesh waits for its propshaft torque to cross zero unless it is
+#: below this already [N·m]; it lets go after RELEASE_TIMEOUT_S at the latest.
+RELEASE_TORQUE = 1.0
+RELEASE_TIMEOUT_S = 0.1
 #: Synchronised when the speed difference at the gearbox output is below
 #: this [rad/s] (plus 1 % of the pinion speed).
 SYNC_TOLERANCE = 0.5
@@ -206,6 +212,48 @@ REST_SPEED = 1e-3
 # ---------------------------------------------------------------------------
 # Plain element laws (scalar, called at every force evaluation)
 # ---------------------------------------------------------------------------
+
+
+def synchroniser_torque(damping, slip_speed, elapsed, capacity, build_up):
+    """Torque of a cone synchroniser at the gearbox output.
+
+    Parameters
+    ----------
+    damping : float [N·m·s/rad]
+        Slope ``c`` of the torque near synchronism.
+    slip_speed : float [rad/s]
+        ``ω_d/i_g − ω_p``, the speed of the gearbox input referred to the
+        output less the output's.
+    elapsed : float [s]
+        Time since the synchronisation started.
+    capacity : float [N·m]
+        Cone capacity ``T_c`` once built up.
+    build_up : float [s]
+        Rise time of the capacity (0: at once).
+
+    Returns
+    -------
+    float [N·m]
+        ``c Δω`` limited to ``±T_c min(1, elapsed/build_up)``: on the output
+        side it acts with ``Δω``'s sign, on the input side against it, so its
+        power ``T Δω >= 0`` is dissipated.
+
+    Notes
+    -----
+    The cone torque of a synchroniser is ``n F_a μ R_c / sin α`` (cones,
+    axial sleeve force, friction coefficient, mean cone radius, cone half
+    angle) and rises with the shift force while the sleeve loads the blocker
+    ring; the linear term regularises the Coulomb law through synchronism,
+    as the clutch damper does for the clutch.
+    """
+    torque = damping * slip_speed
+    if elapsed >= build_up:
+        limit = capacity
+    elif elapsed <= 0.0:
+        return 0.0
+    else:
+        limit = capacity * elapsed / build_up
+    return limit if torque > limit else -limit if torque < -limit else torque
 
 
 def clutch_law(deflection, slip_speed, capacity, stiffness, damping):
@@ -275,6 +323,11 @@ class DrivelineParameters:
         Longitudinal slip stiffness of both driven tyres.
     tyre_relaxation_length : float [m]
     synchroniser_damping : float [N·m·s/rad]
+        Slope of the synchroniser torque below its capacity.
+    synchroniser_capacity : float [N·m]
+        Cone capacity at the gearbox output.
+    synchroniser_build_up : float [s]
+        Rise time of the capacity from the start of a synchronisation (0: at once).
     gear_ratios : tuple of float [-]
     gearbox_efficiency : float [-]
     engine_drag, engine_drag_slope : float [N·m], [N·m·s/rad]
@@ -304,6 +357,8 @@ class DrivelineParameters:
     engine_drag_slope: float
     engine_orders: tuple
     wheel_radius: float
+    synchroniser_capacity: float = 40.0
+    synchroniser_build_up: float = 0.03
 
     def __post_init__(self):
         for name in (
@@ -319,12 +374,18 @@ class DrivelineParameters:
             "propshaft_stiffness",
             "halfshaft_stiffness",
             "synchroniser_damping",
+            "synchroniser_capacity",
             "gearbox_efficiency",
             "wheel_radius",
         ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0.0):
                 raise ModelParameterError(f"{name} = {value!r}: must be finite and > 0")
+        build_up = self.synchroniser_build_up
+        if not (math.isfinite(build_up) and build_up >= 0.0):
+            raise ModelParameterError(
+                f"synchroniser_build_up = {build_up!r}: must be finite and >= 0"
+            )
 
     @property
     def inertias(self) -> tuple[float, ...]:
@@ -380,6 +441,8 @@ def driveline_parameters(scenario, table) -> DrivelineParameters:
         halfshaft_stiffness=spec.half_shafts.stiffness,
         halfshaft_damping=spec.half_shafts.damping,
         synchroniser_damping=spec.synchroniser_damping,
+        synchroniser_capacity=spec.synchroniser_capacity,
+        synchroniser_build_up=spec.synchroniser_build_up,
         gear_ratios=tuple(scenario.gearbox.ratios),
         gearbox_efficiency=scenario.gearbox.efficiency,
         engine_drag=spec.engine_drag,
@@ -482,10 +545,22 @@ class DrivelineInputs:
 # ---------------------------------------------------------------------------
 
 # indices of the held-input list used by the force function
-(_COMB, _DRAG, _CAP, _KPS, _CSHAFT, _CSYNC, _INV_RATIO, _OFFSET, _ETA, _ROAD, _BRAKE, _TYRE) = (
-    range(12)
-)
-_N_HELD = 12
+(
+    _COMB,
+    _DRAG,
+    _CAP,
+    _KPS,
+    _CSHAFT,
+    _CSYNC,
+    _INV_RATIO,
+    _OFFSET,
+    _ETA,
+    _ROAD,
+    _BRAKE,
+    _TYRE,
+    _SYNC_START,
+) = range(13)
+_N_HELD = 13
 
 
 class DrivelineModel(TableSlices, StopRequests):
@@ -541,6 +616,8 @@ class DrivelineModel(TableSlices, StopRequests):
         self._held[_ETA] = 1.0
         self._held[_TYRE] = self._tyre_relaxation_rate(0.0)
         self._inputs = DrivelineInputs()
+        self._coupled = (self._inputs.coupling, self._inputs.gear)  # what ``held`` applies
+        self._release: tuple[float, float] | None = None  # (torque sign, deadline [s])
         self._friction = None
         self._friction_point = (0.0, 0.0)
         self._friction_flank = 0
@@ -611,6 +688,7 @@ class DrivelineModel(TableSlices, StopRequests):
         kt = p.tyre_stiffness
         khs, chs = p.halfshaft_stiffness, p.halfshaft_damping
         inv_wreg = p.wheel_radius / BRAKE_REGULARISATION_SPEED
+        sync_cap, sync_rise = p.synchroniser_capacity, p.synchroniser_build_up
         orders = p.engine_orders
         held, flanks, model = self._held, self._flanks, self
         recording, diagnostics = self._recording, self._diagnostics
@@ -619,7 +697,7 @@ class DrivelineModel(TableSlices, StopRequests):
         def force(mbs, t, item, q, v):
             qd, qp, qg, qw = q[1], q[2], q[3], q[4]
             we, wd, wp, wg, ww, wv, z, tt = v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]
-            comb, drag, cap, kps, cshaft, csync, inv_i, offset, eta, road, brake, rate_t = held
+            comb, drag, cap, kps, cshaft, csync, inv_i, offset, eta, road, brake, rate_t, t0 = held
             te = comb
             if orders and comb != 0.0:
                 ripple = 1.0
@@ -630,7 +708,8 @@ class DrivelineModel(TableSlices, StopRequests):
             slip = we - wd
             tc, dz = clutch_law(z, slip, cap, kc, cc)
             rate = wd * inv_i - wp
-            tps = kps * (qd * inv_i - qp - offset) + (cshaft + csync) * rate
+            ts = synchroniser_torque(csync, rate, t - t0, sync_cap, sync_rise) if csync else 0.0
+            tps = kps * (qd * inv_i - qp - offset) + cshaft * rate + ts
             tin = tps * inv_i / eta if tps * wd > 0.0 else tps * inv_i * eta
             drive, coast, friction = flanks[0], flanks[1], model._friction
             if drive is not loaded[0] or coast is not loaded[1] or friction is not loaded[2]:
@@ -658,7 +737,7 @@ class DrivelineModel(TableSlices, StopRequests):
                 kt * (ww - wv) - relaxation,
                 te * we,
                 tc * (slip - dz),
-                (tin - tps * inv_i) * wd + csync * rate * rate,
+                (tin - tps * inv_i) * wd + ts * rate,
                 cc * dz * dz + cshaft * rate * rate + chs * twist * twist,
                 relaxation * tt / kt,
                 p_damp,
@@ -671,11 +750,15 @@ class DrivelineModel(TableSlices, StopRequests):
 
         return force
 
-    def _evaluate(self, q, v):
-        """Force vector and diagnostics at a state with the held inputs and slices."""
+    def _evaluate(self, q, v, t: float = 0.0):
+        """Force vector and diagnostics at a state and time [s] with the held inputs and slices.
+
+        The time matters only for the synchroniser's build-up (not for the
+        elastic energy of :meth:`_potential`).
+        """
         self._recording[0] = True
         try:
-            forces = self._force(None, 0.0, 0, q, v)
+            forces = self._force(None, t, 0, q, v)
         finally:
             self._recording[0] = False
         return forces, list(self._diagnostics)
@@ -749,23 +832,60 @@ class DrivelineModel(TableSlices, StopRequests):
         )
         self._friction = ConstantFriction(mu)
 
+    def _shaft_torque(self, q, v) -> float:
+        """Propshaft torque of the engaged gear [N·m] (spring and damper; 0 when not engaged)."""
+        held = self._held
+        stretch = q[1] * held[_INV_RATIO] - q[2] - held[_OFFSET]
+        return held[_KPS] * stretch + held[_CSHAFT] * (v[1] * held[_INV_RATIO] - v[2])
+
+    def _set_coupling(self, t: float, q, inputs: DrivelineInputs) -> None:
+        """Apply the coupling and gear of ``inputs`` to the held values at time ``t``."""
+        p, held = self.driveline, self._held
+        if self._coupled[0] == "engaged":
+            stretch = q[1] * held[_INV_RATIO] - q[2] - held[_OFFSET]
+            self.coupling_work += 0.5 * held[_KPS] * stretch**2
+        ratio = p.gear_ratios[inputs.gear - 1] if inputs.gear else math.inf
+        held[_INV_RATIO] = 1.0 / ratio
+        engaged = inputs.coupling == "engaged"
+        held[_KPS] = p.propshaft_stiffness if engaged else 0.0
+        held[_CSHAFT] = p.propshaft_damping if engaged else 0.0
+        held[_CSYNC] = p.synchroniser_damping if inputs.coupling == "sync" else 0.0
+        held[_SYNC_START] = t  # a new synchronisation builds its cone torque from zero
+        held[_ETA] = p.gearbox_efficiency if engaged else 1.0
+        held[_OFFSET] = q[1] / ratio - q[2] - self._initial_stretch if engaged else 0.0
+        if engaged:
+            self._initial_stretch = 0.0
+        self._coupled = (inputs.coupling, inputs.gear)
+        self._release = None
+
+    def _release_due(self, t: float, q, v) -> bool:
+        """A gear waiting to disengage lets go: its torque crossed zero, or the wait timed out."""
+        sign, deadline = self._release
+        return sign * self._shaft_torque(q, v) <= 0.0 or t >= deadline
+
+    def _check_release(self, t: float) -> None:
+        """Per-step test of a pending disengagement (from the pre-step function)."""
+        data = self._mbs.systemData
+        q, v = data.GetODE2Coordinates().tolist(), data.GetODE2Coordinates_t().tolist()
+        if self._release_due(t, q, v):
+            self._set_coupling(t, q, self._inputs)
+            self._log.append((t, tuple(self._held), tuple(self._flanks), self._friction))
+
     def _apply(self, t: float, q, v, inputs: DrivelineInputs) -> None:
         p, held = self.driveline, self._held
-        previous = self._inputs
-        if (inputs.coupling, inputs.gear) != (previous.coupling, previous.gear):
-            if previous.coupling == "engaged":
-                stretch = q[1] * held[_INV_RATIO] - q[2] - held[_OFFSET]
-                self.coupling_work += 0.5 * held[_KPS] * stretch**2
-            ratio = p.gear_ratios[inputs.gear - 1] if inputs.gear else math.inf
-            held[_INV_RATIO] = 1.0 / ratio
-            engaged = inputs.coupling == "engaged"
-            held[_KPS] = p.propshaft_stiffness if engaged else 0.0
-            held[_CSHAFT] = p.propshaft_damping if engaged else 0.0
-            held[_CSYNC] = p.synchroniser_damping if inputs.coupling == "sync" else 0.0
-            held[_ETA] = p.gearbox_efficiency if engaged else 1.0
-            held[_OFFSET] = q[1] / ratio - q[2] - self._initial_stretch if engaged else 0.0
-            if engaged:
-                self._initial_stretch = 0.0
+        if (inputs.coupling, inputs.gear) != self._coupled:
+            # the sleeve leaves an engaged gear when its torque has (nearly) gone: with the
+            # clutch open the wound-up propshaft unwinds on the disc within a few ms; freeing
+            # the coupling at once released that torque on the pinion as a step
+            leaving = self._coupled[0] == "engaged" and inputs.coupling != "engaged"
+            torque = self._shaft_torque(q, v)
+            if leaving and abs(torque) > RELEASE_TORQUE:
+                if self._release is None:
+                    self._release = (math.copysign(1.0, torque), t + RELEASE_TIMEOUT_S)
+                if self._release_due(t, q, v):
+                    self._set_coupling(t, q, inputs)
+            else:
+                self._set_coupling(t, q, inputs)
         held[_COMB] = inputs.combustion_torque
         held[_DRAG] = inputs.drag_torque
         held[_CAP] = inputs.clutch_capacity
@@ -775,15 +895,27 @@ class DrivelineModel(TableSlices, StopRequests):
         self._inputs = inputs
         # propshaft torque, filtered, sets the mesh slices and the friction operating point
         stretch = q[1] * held[_INV_RATIO] - q[2] - held[_OFFSET]
-        torque = held[_KPS] * stretch + (held[_CSHAFT] + held[_CSYNC]) * (
-            v[1] * held[_INV_RATIO] - v[2]
-        )
+        rate = v[1] * held[_INV_RATIO] - v[2]
+        torque = held[_KPS] * stretch + held[_CSHAFT] * rate
+        if held[_CSYNC]:
+            torque += synchroniser_torque(
+                held[_CSYNC],
+                rate,
+                t - held[_SYNC_START],
+                p.synchroniser_capacity,
+                p.synchroniser_build_up,
+            )
         dt = 0.0 if self._last_update is None else t - self._last_update
         self._filtered_torque += (torque - self._filtered_torque) * min(1.0, dt / TORQUE_FILTER_S)
         self._last_update = t
         self._refresh_slices(self._filtered_torque, (q, v))
         self._set_friction(self._filtered_torque, v[2])
         self._log.append((t, tuple(held), tuple(self._flanks), self._friction))
+
+    @property
+    def coupling_applied(self) -> tuple[str, int]:
+        """Coupling and gear the gearbox applies now (a disengagement may be pending)."""
+        return self._coupled
 
     def _state(self, q, v) -> DrivelineState:
         return DrivelineState(tuple(q[:_N_BODIES]), tuple(v[:_N_BODIES]), v[_Z], v[_TT])
@@ -825,6 +957,8 @@ class DrivelineModel(TableSlices, StopRequests):
         counter[0] = step + 1
         if step >= counter[3]:  # exudyn may add a round-off step at the end of a solve
             return True
+        if self._release is not None:
+            self._check_release(self._chunk_start + step * self.step_s)
         if step % counter[1] and step % counter[2]:
             return True
         data = mbs.systemData
@@ -974,7 +1108,7 @@ class DrivelineModel(TableSlices, StopRequests):
         ends = np.append(starts[1:], n)
         saved = (list(self._held), list(self._flanks), self._friction)
         jp, jg = self.params.pinion_inertia, self.params.gear_inertia
-        qs, vs = q.tolist(), v.tolist()
+        qs, vs, ts = q.tolist(), v.tolist(), t.tolist()
         try:
             for (_, held, flanks, friction), first, last in zip(
                 self._log, starts, ends, strict=True
@@ -985,7 +1119,7 @@ class DrivelineModel(TableSlices, StopRequests):
                 held_log[first:last] = held
                 mu[first:last] = 0.0 if friction is None else friction.coefficient
                 for row in range(first, last):
-                    forces, diag[row] = self._evaluate(qs[row], vs[row])
+                    forces, diag[row] = self._evaluate(qs[row], vs[row], ts[row])
                     accel[row] = forces[2] / jp, forces[3] / jg
         finally:
             self._held[:], self._flanks[:], self._friction = saved
@@ -1055,6 +1189,8 @@ class DrivelineModel(TableSlices, StopRequests):
             "skipped_s": self.skipped_s,
             "clamp_warned": self._clamp_warned,
             "initial_stretch": self._initial_stretch,
+            "coupled": list(self._coupled),
+            "release": None if self._release is None else list(self._release),
         }
 
     def restore(self, state: dict) -> None:
@@ -1074,6 +1210,10 @@ class DrivelineModel(TableSlices, StopRequests):
         self.skipped_s = float(state["skipped_s"])
         self._clamp_warned = bool(state["clamp_warned"])
         self._initial_stretch = float(state["initial_stretch"])
+        coupled = state.get("coupled", (self._inputs.coupling, self._inputs.gear))
+        self._coupled = (str(coupled[0]), int(coupled[1]))
+        release = state.get("release")
+        self._release = None if release is None else (float(release[0]), float(release[1]))
         mu = state["friction_coefficient"]
         self._friction = None if mu is None else ConstantFriction(mu)
         self._friction_point = tuple(state["friction_point"])

@@ -403,10 +403,25 @@ class DrivelineModelSpec(TorsionalModelSpec):
         Both shafts in parallel (the differential splits the torque equally);
         default :data:`VAN_HALF_SHAFTS`.
     synchroniser_damping : float [N·m·s/rad]
-        Viscous torque per unit speed difference (referred to the gearbox
-        output) that synchronises the gearbox input to the selected gear; key
-        ``synchroniser_damping_Nms_per_rad``, default 3.0 (synchronises a
-        1st-gear input in about 0.1 s; assumed).
+        Slope of the synchroniser torque near synchronism: torque per unit
+        speed difference (referred to the gearbox output) until the cone
+        capacity is reached; key ``synchroniser_damping_Nms_per_rad``, default
+        3.0 (assumed; the torque is viscous below 13 rad/s of output speed
+        difference with the default capacity).
+    synchroniser_capacity : float [N·m]
+        Largest torque of the synchroniser cone at the gearbox output, reached
+        after ``synchroniser_build_up``; key ``synchroniser_capacity_Nm``,
+        default 40 (assumed: the cone torque ``n F_a μ R_c / sin α`` of a
+        multi-cone 1st/2nd-gear synchroniser of a light van, e.g. 3 cones,
+        sleeve force 380 N, μ = 0.1, mean cone radius 40 mm, cone angle 6.5°
+        give 40 N·m; a 1→2 upshift at 36 km/h then synchronises in about
+        0.12 s).
+    synchroniser_build_up : float [s]
+        Time over which the cone torque rises linearly from zero to the
+        capacity after the synchronisation starts (the shift force building
+        up as the sleeve moves onto the blocker ring); key
+        ``synchroniser_build_up_s``, default 0.03 (assumed; 0 applies the
+        capacity at once).
     tyre_slip_stiffness : float [N]
         Longitudinal slip stiffness of both driven tyres together; key
         ``tyre_slip_stiffness_N``, default 1.28e5 (about 20 times the 3.2 kN
@@ -432,6 +447,10 @@ class DrivelineModelSpec(TorsionalModelSpec):
     half_shafts: ShaftSpec = _shaft_field("half_shafts", VAN_HALF_SHAFTS)
     synchroniser_damping: float = spec_field(
         "synchroniser_damping_Nms_per_rad", 3.0, unit="N m s/rad", gt=0.0
+    )
+    synchroniser_capacity: float = spec_field("synchroniser_capacity_Nm", 40.0, unit="N m", gt=0.0)
+    synchroniser_build_up: float = spec_field(
+        "synchroniser_build_up_s", 0.03, unit="s", ge=0.0, le=1.0
     )
     tyre_slip_stiffness: float = spec_field("tyre_slip_stiffness_N", 1.28e5, unit="N", gt=0.0)
     tyre_relaxation_length: float = spec_field(

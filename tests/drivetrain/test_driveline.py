@@ -18,6 +18,7 @@ from drivetrain.driveline import (
     DrivelineSimulation,
     DrivelineState,
     clutch_law,
+    synchroniser_torque,
 )
 from drivetrain.quasistatic import CycleFollowingWarning
 from drivetrain.torsional import (
@@ -259,6 +260,63 @@ def test_cycle_beyond_the_vehicle_warns_with_times_and_shortfall(nedc):
         )
         for m in messages
     )
+
+
+def test_synchroniser_torque_is_viscous_near_synchronism_and_capped_by_a_rising_capacity():
+    c, cap, rise = 3.0, 40.0, 0.03
+    assert synchroniser_torque(c, 5.0, 1.0, cap, rise) == 15.0  # below the capacity
+    assert synchroniser_torque(c, 50.0, 1.0, cap, rise) == 40.0
+    assert synchroniser_torque(c, -50.0, 1.0, cap, rise) == -40.0
+    assert synchroniser_torque(c, 50.0, 0.01, cap, rise) == pytest.approx(40.0 / 3)
+    assert synchroniser_torque(c, 50.0, -1e-3, cap, rise) == 0.0  # not started
+    assert synchroniser_torque(c, 50.0, 0.0, cap, 0.0) == 40.0  # no build-up: at once
+    for slip in (-80.0, -1.0, 0.5, 80.0):  # dissipative
+        for elapsed in (0.005, 0.02, 0.5):
+            assert synchroniser_torque(c, slip, elapsed, cap, rise) * slip > 0.0
+
+
+def test_upshift_releases_the_gear_at_zero_torque_and_synchronises_at_the_cone_capacity(nedc):
+    # 0 -> 40 km/h: one 1 -> 2 upshift at 5.5 s. The throttle is off and the clutch opens
+    # while the propshaft still carries about -100 N·m of coast torque. The sleeve leaves
+    # 1st only once that torque has unwound through zero (before, the coupling was freed
+    # with it: a -100 -> 0 N·m step on the pinion), then the cone torque rises over the
+    # build-up to its capacity (before: viscous, 250 N·m at once) and decelerates the
+    # gearbox input at exactly T_c / (i_2 J_d).
+    t = np.array([0.0, 0.5, 5.5, 9.0])
+    v = np.array([0.0, 0.0, 40.0, 40.0]) / 3.6
+    scenario = dataclasses.replace(
+        _cycle_scenario(nedc, t, v, duration=8.0),
+        output=dataclasses.replace(nedc.output, store_rate=5000.0),
+    )
+    spec = scenario.model
+    cap, rise = spec.synchroniser_capacity, spec.synchroniser_build_up
+    assert (cap, rise) == (40.0, 0.03)
+    ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+    time, gear, clutch = ds.t.values, ds.gear.values, ds.clutch.values
+    tps, disc = ds.pinion_torque.values, ds.disc_speed.values
+    (k,) = np.flatnonzero(np.diff(gear) != 0) + 1
+    assert (gear[k - 1], gear[k]) == (1, 2)
+    window = (time > time[k] - 0.05) & (time < time[k] + 0.4)
+    assert tps[window].min() < -80.0  # the coast torque at the release
+    # no step in the pinion torque at 0.2 ms resolution (engaged-shaft vibration only)
+    assert np.abs(np.diff(tps[window])).max() < 30.0
+    # synchronisation: clutch open, after the gear change; never above the capacity
+    sync = window & (clutch == 0.0) & (time >= time[k]) & (tps > 0.0)
+    assert tps[sync].max() <= cap + 1e-9
+    plateau = sync & (tps == cap)
+    assert plateau.sum() * 2e-4 > 0.05  # capacity-limited for more than 50 ms
+    slope = np.polyfit(time[plateau], disc[plateau], 1)[0]
+    ratio = scenario.gearbox.ratios[1]
+    assert slope == pytest.approx(-cap / (ratio * spec.clutch.disc_inertia), rel=1e-6)
+    # the build-up: linear from zero to the capacity
+    first = np.flatnonzero(plateau)[0]
+    ramp = sync & (time < time[first]) & (tps > 0.1 * cap)
+    rate = np.polyfit(time[ramp], tps[ramp], 1)[0]
+    assert rate == pytest.approx(cap / rise, rel=1e-3)
+    # released at zero torque, the propshaft keeps no spring energy to lose (freeing it
+    # at -100 N·m lost T²/2k = 0.5 J); the energy balance closes over the shift
+    assert ds.attrs["energy_coupling_work_J"] < 1e-3
+    assert abs(ds.attrs["energy_relative_residual"]) < 1e-5
 
 
 def test_downshift_in_a_deceleration_opens_the_clutch_with_the_throttle_off():
