@@ -559,8 +559,11 @@ class DrivelineInputs:
     _BRAKE,
     _TYRE,
     _SYNC_START,
-) = range(13)
-_N_HELD = 13
+    _CAP0,
+    _CAP_T0,
+    _CAP_DT,
+) = range(16)
+_N_HELD = 16
 
 
 class DrivelineModel(TableSlices, StopRequests):
@@ -697,7 +700,26 @@ class DrivelineModel(TableSlices, StopRequests):
         def force(mbs, t, item, q, v):
             qd, qp, qg, qw = q[1], q[2], q[3], q[4]
             we, wd, wp, wg, ww, wv, z, tt = v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]
-            comb, drag, cap, kps, cshaft, csync, inv_i, offset, eta, road, brake, rate_t, t0 = held
+            (
+                comb,
+                drag,
+                cap,
+                kps,
+                cshaft,
+                csync,
+                inv_i,
+                offset,
+                eta,
+                road,
+                brake,
+                rate_t,
+                t0,
+                cap0,
+                tc0,
+                dtc,
+            ) = held
+            if t < tc0 + dtc:  # the capacity ramps to the controller's value over an update
+                cap = cap0 + (cap - cap0) * (t - tc0) / dtc if t > tc0 else cap0
             te = comb
             if orders and comb != 0.0:
                 ripple = 1.0
@@ -832,15 +854,34 @@ class DrivelineModel(TableSlices, StopRequests):
         )
         self._friction = ConstantFriction(mu)
 
+    def _clutch_capacity_at(self, t: float) -> float:
+        """Clutch capacity [N·m] the force function applies at time ``t``."""
+        held = self._held
+        cap, cap0, t0, dt = held[_CAP], held[_CAP0], held[_CAP_T0], held[_CAP_DT]
+        if t >= t0 + dt:
+            return cap
+        return cap0 + (cap - cap0) * (t - t0) / dt if t > t0 else cap0
+
     def _shaft_torque(self, q, v) -> float:
         """Propshaft torque of the engaged gear [N·m] (spring and damper; 0 when not engaged)."""
         held = self._held
         stretch = q[1] * held[_INV_RATIO] - q[2] - held[_OFFSET]
         return held[_KPS] * stretch + held[_CSHAFT] * (v[1] * held[_INV_RATIO] - v[2])
 
-    def _set_coupling(self, t: float, q, inputs: DrivelineInputs) -> None:
+    def _set_coupling(self, t: float, q, v, inputs: DrivelineInputs) -> None:
         """Apply the coupling and gear of ``inputs`` to the held values at time ``t``."""
         p, held = self.driveline, self._held
+        retarget = inputs.coupling == "sync" and self._coupled[0] == "sync"
+        if retarget:  # the cone torque now, before the ratio changes
+            cone = abs(
+                synchroniser_torque(
+                    held[_CSYNC],
+                    v[1] * held[_INV_RATIO] - v[2],
+                    t - held[_SYNC_START],
+                    p.synchroniser_capacity,
+                    p.synchroniser_build_up,
+                )
+            )
         if self._coupled[0] == "engaged":
             stretch = q[1] * held[_INV_RATIO] - q[2] - held[_OFFSET]
             self.coupling_work += 0.5 * held[_KPS] * stretch**2
@@ -850,7 +891,11 @@ class DrivelineModel(TableSlices, StopRequests):
         held[_KPS] = p.propshaft_stiffness if engaged else 0.0
         held[_CSHAFT] = p.propshaft_damping if engaged else 0.0
         held[_CSYNC] = p.synchroniser_damping if inputs.coupling == "sync" else 0.0
-        held[_SYNC_START] = t  # a new synchronisation builds its cone torque from zero
+        # a new synchronisation builds its cone torque from zero; a retarget (another gear
+        # requested while synchronising) builds the new cone's from the torque the lever
+        # holds now, so the torque neither drops nor jumps
+        share = min(cone / p.synchroniser_capacity, 1.0) if retarget else 0.0
+        held[_SYNC_START] = t - share * p.synchroniser_build_up
         held[_ETA] = p.gearbox_efficiency if engaged else 1.0
         held[_OFFSET] = q[1] / ratio - q[2] - self._initial_stretch if engaged else 0.0
         if engaged:
@@ -868,7 +913,7 @@ class DrivelineModel(TableSlices, StopRequests):
         data = self._mbs.systemData
         q, v = data.GetODE2Coordinates().tolist(), data.GetODE2Coordinates_t().tolist()
         if self._release_due(t, q, v):
-            self._set_coupling(t, q, self._inputs)
+            self._set_coupling(t, q, v, self._inputs)
             self._log.append((t, tuple(self._held), tuple(self._flanks), self._friction))
 
     def _apply(self, t: float, q, v, inputs: DrivelineInputs) -> None:
@@ -883,12 +928,18 @@ class DrivelineModel(TableSlices, StopRequests):
                 if self._release is None:
                     self._release = (math.copysign(1.0, torque), t + RELEASE_TIMEOUT_S)
                 if self._release_due(t, q, v):
-                    self._set_coupling(t, q, inputs)
+                    self._set_coupling(t, q, v, inputs)
             else:
-                self._set_coupling(t, q, inputs)
+                self._set_coupling(t, q, v, inputs)
         held[_COMB] = inputs.combustion_torque
         held[_DRAG] = inputs.drag_torque
+        # first-order hold: from the capacity in effect now to the new one over the next
+        # update interval (held as a step, a slipping clutch stepped its torque by up to
+        # 22.5 N·m every 5 ms while engaging)
+        held[_CAP0] = self._clutch_capacity_at(t)
         held[_CAP] = inputs.clutch_capacity
+        held[_CAP_T0] = t
+        held[_CAP_DT] = self._counter[1] * self.step_s
         held[_ROAD] = inputs.road_torque
         held[_BRAKE] = inputs.brake_torque
         held[_TYRE] = self._tyre_relaxation_rate(v[5])
@@ -1244,6 +1295,12 @@ LAUNCH_TORQUE_SHARE = 0.9
 #: while the clutch is closed. 600 N·m·s/rad damps the 1st-gear shuffle mode
 #: (3 Hz) at about 30 % of critical, as production anti-jerk functions aim at.
 ANTI_JERK_DAMPING = 600.0
+#: The anti-jerk acts on the twist rate averaged over one period of the lowest engine
+#: order (a crank-angle mean speed, as an ECU's segment time gives it), over at most
+#: this long [s]. Sampled raw every update it answered the firing ripple, 4 N·m at the
+#: 2nd order and its aliases at 150 and 250 Hz, and raised the 2nd-order pinion torque
+#: by 42 %.
+ANTI_JERK_WINDOW_MAX_S = 0.1
 
 
 class DrivelineController:
@@ -1328,6 +1385,10 @@ class DrivelineController:
             self.pedal = scenario.drive.throttle
         self.log: list[tuple] = []
         self._standstills = self._standing_intervals() if self._is_cycle else []
+        orders = [o for o in scenario.engine.ripple.orders if o > 0.0]
+        self._lowest_order = min(orders) if orders else None
+        #: (t, crank angle, wheel angle) at the recent updates, for the anti-jerk's mean speeds
+        self._angles: list[tuple[float, float, float]] = []
 
     # -- targets ---------------------------------------------------------------
 
@@ -1595,6 +1656,30 @@ class DrivelineController:
             return self.clutch, engine_in_gear
         return self.clutch, s.model.clutch.launch_speed if self.gear == 1 else 1.05 * idle
 
+    def _mean_speeds(self, t: float, state: DrivelineState) -> tuple[float, float]:
+        """Engine and wheel speeds [rad/s] averaged over one period of the lowest engine order.
+
+        From the angles at the recent updates, the one a period ago interpolated
+        linearly; the raw speeds without engine orders or history.
+        """
+        angles = self._angles
+        _, theta_e, theta_w = angles[-1]  # this update's, recorded by __call__
+        w_e = state.speed("engine")
+        if self._lowest_order is None or w_e <= 0.0:
+            return w_e, state.speed("wheel")
+        window = min(2.0 * math.pi / (self._lowest_order * w_e), ANTI_JERK_WINDOW_MAX_S)
+        start = t - window
+        if angles[0][0] > start - 1e-12:  # not enough history yet
+            t0, e0, w0 = angles[0]
+        else:
+            k = next(i for i in range(len(angles) - 1, -1, -1) if angles[i][0] <= start)
+            (ta, ea, wa), (tb, eb, wb) = angles[k], angles[k + 1]
+            x = (start - ta) / (tb - ta)
+            t0, e0, w0 = start, ea + x * (eb - ea), wa + x * (wb - wa)
+        if t - t0 <= 0.0:
+            return w_e, state.speed("wheel")
+        return (theta_e - e0) / (t - t0), (theta_w - w0) / (t - t0)
+
     # -- the controller --------------------------------------------------------------
 
     def __call__(self, t: float, state: DrivelineState) -> DrivelineInputs:
@@ -1622,6 +1707,10 @@ class DrivelineController:
                     f"engine over-speed at t = {t:.3f} s in gear {self.request}: the target "
                     f"{3.6 * float(self.target_speed(t)):.1f} km/h needs {err.value} rpm"
                 ) from None
+        angles = self._angles
+        angles.append((t, state.angles[0], state.angles[BODIES.index("wheel")]))
+        while len(angles) > 2 and angles[1][0] <= t - ANTI_JERK_WINDOW_MAX_S:
+            del angles[0]
         ratio = p.gear_ratios[self.gear - 1] if self.gear else 0.0
         engine_in_gear = ratio * self._i_f * w_w
         demand, full = self.pedal, self.full
@@ -1636,7 +1725,8 @@ class DrivelineController:
             throttle = self._governor(target, w_e, load, drag, full, dt)
         elif self.phase == "drive":
             # the engine ECU's active damping (anti-jerk) against the driveline twist rate
-            twist = w_e - engine_in_gear
+            w_e_mean, w_w_mean = self._mean_speeds(t, state)
+            twist = w_e_mean - ratio * self._i_f * w_w_mean
             damping = ANTI_JERK_DAMPING / (ratio * self._i_f) ** 2
             throttle = min(max(demand - damping * twist / full, 0.0), 1.0)
             if w_e < idle:
@@ -1695,6 +1785,7 @@ class DrivelineController:
             "gear": self.gear,
             "coupling": self.coupling,
             "log": [list(entry) for entry in self.log[-1:]],
+            "angles": [list(entry) for entry in self._angles],
         }
 
     def restore(self, state: dict) -> None:
@@ -1713,6 +1804,7 @@ class DrivelineController:
         self.full, self.full_in_gear = state["full"], state["full_in_gear"]
         self.phase, self.gear, self.coupling = state["phase"], state["gear"], state["coupling"]
         self.log = [tuple(entry) for entry in state["log"]]
+        self._angles = [tuple(entry) for entry in state.get("angles", [])]
 
 
 # ---------------------------------------------------------------------------

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from contact.tables import load_default
+from drivetrain import driveline
 from drivetrain.checkpoint import Checkpoint, CheckpointError
 from drivetrain.driveline import (
     PARK_LEAD_S,
@@ -313,10 +314,72 @@ def test_upshift_releases_the_gear_at_zero_torque_and_synchronises_at_the_cone_c
     ramp = sync & (time < time[first]) & (tps > 0.1 * cap)
     rate = np.polyfit(time[ramp], tps[ramp], 1)[0]
     assert rate == pytest.approx(cap / rise, rel=1e-3)
+    # the clutch capacity ramps between the controller's updates: no 22.5 N·m steps of the
+    # slipping clutch's torque every 5 ms while it closes again
+    assert np.abs(np.diff(ds.clutch_torque.values[window])).max() < 2.0
     # released at zero torque, the propshaft keeps no spring energy to lose (freeing it
     # at -100 N·m lost T²/2k = 0.5 J); the energy balance closes over the shift
     assert ds.attrs["energy_coupling_work_J"] < 1e-3
     assert abs(ds.attrs["energy_relative_residual"]) < 1e-5
+
+
+def test_retargeting_a_synchronisation_keeps_the_cone_torque_continuous(nedc):
+    # coasting at 45 km/h in 3rd, the prescribed gear goes to 2nd at 16.0 s and to 1st at
+    # 16.15 s, while the input still synchronises to 2nd: the lever moves on to the 1st-gear
+    # cone, whose torque builds from the one held (it restarted from zero: a 22 N·m step)
+    t = np.round(np.arange(0.0, 19.0, 0.05), 2)
+    v = np.interp(t, [0, 1, 4, 7, 10, 25], [0, 0, 15, 30, 45, 30]) / 3.6
+    gear = np.select([t < 1, t < 4, t < 7, t < 16, t < 16.15], [0, 1, 2, 3, 2], 1)
+    scenario = dataclasses.replace(
+        _cycle_scenario(nedc, t, v, gear=gear, duration=16.6),
+        output=dataclasses.replace(nedc.output, store_rate=5000.0),
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CycleFollowingWarning)
+        ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+    window = (ds.t.values > 16.1) & (ds.t.values < 16.5)
+    gears = ds.gear.values[window]
+    assert {2, 1} <= set(gears.tolist())  # synchronising to 2nd, then to 1st
+    tps = ds.pinion_torque.values[window]
+    assert tps.min() == pytest.approx(-scenario.model.synchroniser_capacity)  # cone at its limit
+    assert np.abs(np.diff(tps)).max() < 3.0
+
+
+def _order_amplitude(t, x, frequency):
+    """Amplitude of ``x`` at ``frequency`` [Hz] (quadratic trend removed, Hann window)."""
+    x = x - np.polyval(np.polyfit(t, x, 2), t)
+    window = np.hanning(x.size)
+    spectrum = np.abs(np.fft.rfft(x * window)) * 2.0 / window.sum()
+    k = np.argmin(np.abs(np.fft.rfftfreq(x.size, t[1] - t[0]) - frequency))
+    return spectrum[k - 2 : k + 3].max()
+
+
+def test_anti_jerk_damps_the_shuffle_without_answering_the_firing_order(nedc, monkeypatch):
+    # steady 50 km/h in 3rd (about 1480 rpm, 2nd engine order near 50 Hz): the ECU's active
+    # damping works on the twist rate averaged over a firing period. Sampled raw every 5 ms
+    # it commanded 4 N·m at the firing order (and aliases), which raised the 2nd-order
+    # pinion torque by 42 % above the run without active damping.
+    t = np.arange(0.0, 18.0)
+    v = np.interp(t, [0, 1, 4, 7, 10, 18], [0, 0, 15, 30, 50, 50]) / 3.6
+    gear = np.select([t < 1, t < 4, t < 7], [0, 1, 2], 3)
+    scenario = dataclasses.replace(
+        _cycle_scenario(nedc, t, v, gear=gear, duration=17.0),
+        output=dataclasses.replace(nedc.output, store_rate=2000.0),
+    )
+    runs = {}
+    for damping in (driveline.ANTI_JERK_DAMPING, 0.0):
+        monkeypatch.setattr(driveline, "ANTI_JERK_DAMPING", damping)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", CycleFollowingWarning)
+            ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+        runs[damping] = ds.sel(t=slice(13.0, 17.0))
+    active, passive = runs.values()
+    time = active.t.values
+    order = 2.0 * float(active.engine_speed.mean()) / (2.0 * np.pi)  # [Hz]
+    assert 45.0 < order < 55.0
+    assert _order_amplitude(time, active.engine_torque.values, order) < 0.1  # N·m
+    pinion = [_order_amplitude(time, r.pinion_torque.values, order) for r in (active, passive)]
+    assert pinion[0] == pytest.approx(pinion[1], rel=0.05)
 
 
 def test_downshift_in_a_deceleration_opens_the_clutch_with_the_throttle_off():
