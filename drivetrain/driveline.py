@@ -1295,6 +1295,12 @@ LAUNCH_TORQUE_SHARE = 0.9
 #: while the clutch is closed. 600 N·m·s/rad damps the 1st-gear shuffle mode
 #: (3 Hz) at about 30 % of critical, as production anti-jerk functions aim at.
 ANTI_JERK_DAMPING = 600.0
+#: Largest loop gain ``c_e Δt / J_e`` of the sampled anti-jerk on the flywheel (engine
+#: damping ``c_e`` = ANTI_JERK_DAMPING/(i_g i_f)², update period Δt): above the damper
+#: mode the flywheel is a free inertia, and the held correction overshoots for gains
+#: near 2. The wheel-referred 600 N·m·s/rad gives 1.0, 1.7 and 2.7 in 3rd to 5th gear;
+#: at 100 km/h in 5th the throttle swung between 0 and 1 every few updates.
+ANTI_JERK_LOOP_GAIN = 0.5
 
 
 class DrivelineController:
@@ -1689,6 +1695,8 @@ class DrivelineController:
             # the engine ECU's active damping (anti-jerk) against the driveline twist rate
             twist = w_e - engine_in_gear
             damping = ANTI_JERK_DAMPING / (ratio * self._i_f) ** 2
+            if dt > 0.0:
+                damping = min(damping, ANTI_JERK_LOOP_GAIN * p.engine_inertia / dt)
             throttle = min(max(demand - damping * twist / full, 0.0), 1.0)
             if w_e < idle:
                 throttle = max(throttle, self._governor(idle, w_e, 0.0, drag, full, dt))

@@ -8,6 +8,7 @@ import warnings
 
 import numpy as np
 import pytest
+from scipy.signal import butter, sosfiltfilt
 
 from contact.tables import load_default
 from drivetrain.checkpoint import Checkpoint, CheckpointError
@@ -342,6 +343,29 @@ def test_retargeting_a_synchronisation_keeps_the_cone_torque_continuous(nedc):
     tps = ds.pinion_torque.values[window]
     assert tps.min() == pytest.approx(-scenario.model.synchroniser_capacity)  # cone at its limit
     assert np.abs(np.diff(tps)).max() < 3.0
+
+
+def test_anti_jerk_keeps_a_steady_cruise_in_top_gear_steady(nedc):
+    # 100 km/h in 5th: the anti-jerk's engine damping, 600 N·m·s/rad at the wheels over
+    # (i_g i_f)², held for each 5 ms update, overshot the free flywheel (loop gain 2.7) and
+    # the throttle swung between 0 and 1 (standard deviation 0.33); capped at a loop gain
+    # of 0.5 the command is steady and the half-shafts carry no 5-45 Hz oscillation
+    t = np.arange(0.0, 60.0)
+    v = np.interp(t, [0, 1, 6, 12, 20, 28, 60], [0, 0, 20, 40, 70, 100, 100]) / 3.6
+    gear = np.select([t < 1, t < 6, t < 12, t < 20, t < 28], [0, 1, 2, 3, 4], 5)
+    scenario = dataclasses.replace(
+        _cycle_scenario(nedc, t, v, gear=gear, duration=50.0),
+        output=dataclasses.replace(nedc.output, store_rate=1000.0),
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CycleFollowingWarning)
+        ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+    steady = ds.sel(t=slice(40.0, 50.0))
+    assert np.all(steady.gear.values == 5) and np.all(steady.clutch.values == 1.0)
+    assert steady.throttle.values.std() < 0.05
+    sos = butter(4, [5.0, 45.0], "bandpass", fs=1000.0, output="sos")
+    band = sosfiltfilt(sos, ds.halfshaft_torque.values)[(ds.t.values > 40.0) & (ds.t.values < 50.0)]
+    assert np.sqrt(np.mean(band**2)) < 1.0  # N·m (2.8 uncapped)
 
 
 def test_downshift_in_a_deceleration_opens_the_clutch_with_the_throttle_off():
