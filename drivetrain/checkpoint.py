@@ -38,7 +38,7 @@ import numpy as np
 
 __all__ = ["Checkpoint", "CheckpointError"]
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: the driveline's held inputs grew (gear release, clutch ramp)
 
 
 class CheckpointError(ValueError):
@@ -91,6 +91,12 @@ class Checkpoint:
         meta_path = self.folder / "meta.json"
         if meta_path.exists():
             meta = json.loads(meta_path.read_text())
+            if meta.get("format") != FORMAT_VERSION:
+                raise CheckpointError(
+                    f"{self.folder}: checkpoint of format {meta.get('format')!r}, written by "
+                    f"another version of the models (this one reads format {FORMAT_VERSION}); "
+                    "delete the folder or choose another output folder"
+                )
             if meta.get("scenario_sha256") != self._digest:
                 raise CheckpointError(
                     f"{self.folder}: checkpoint of another scenario ({meta.get('scenario')!r}, "

@@ -931,12 +931,15 @@ class DrivelineModel(TableSlices, StopRequests):
                     self._set_coupling(t, q, v, inputs)
             else:
                 self._set_coupling(t, q, v, inputs)
+        else:
+            self._release = None  # back to the coupling in effect: nothing to let go
         held[_COMB] = inputs.combustion_torque
         held[_DRAG] = inputs.drag_torque
         # first-order hold: from the capacity in effect now to the new one over the next
         # update interval (held as a step, a slipping clutch stepped its torque by up to
         # 22.5 N·m every 5 ms while engaging)
-        held[_CAP0] = self._clutch_capacity_at(t)
+        start = self._last_update is None  # the first update: the state's own clutch
+        held[_CAP0] = inputs.clutch_capacity if start else self._clutch_capacity_at(t)
         held[_CAP] = inputs.clutch_capacity
         held[_CAP_T0] = t
         held[_CAP_DT] = self._counter[1] * self.step_s
@@ -1694,9 +1697,10 @@ class DrivelineController:
         elif self.phase == "drive":
             # the engine ECU's active damping (anti-jerk) against the driveline twist rate
             twist = w_e - engine_in_gear
-            damping = ANTI_JERK_DAMPING / (ratio * self._i_f) ** 2
-            if dt > 0.0:
-                damping = min(damping, ANTI_JERK_LOOP_GAIN * p.engine_inertia / dt)
+            damping = min(
+                ANTI_JERK_DAMPING / (ratio * self._i_f) ** 2,
+                ANTI_JERK_LOOP_GAIN * p.engine_inertia / s.solver.update_period,
+            )
             throttle = min(max(demand - damping * twist / full, 0.0), 1.0)
             if w_e < idle:
                 throttle = max(throttle, self._governor(idle, w_e, 0.0, drag, full, dt))

@@ -228,6 +228,43 @@ def test_resumed_checkpoint_continues_the_run_exactly(nedc, tmp_path):
         Checkpoint(folder, load_scenario("wltc3b").to_toml())
 
 
+def test_resumed_checkpoint_continues_a_shift_exactly(nedc, tmp_path):
+    # the 1 -> 2 upshift of the shift test: gear change at 5.52 s, the release pending until
+    # the propshaft torque crosses zero (about 5.55 s), synchronising until about 5.74 s.
+    # Stopped at 5.53 s (release pending) and at 5.6 s (synchronising), the resumed run is
+    # the uninterrupted one. 10 ms chunks put both stops on chunk ends, as an interrupted
+    # run resumes from its last whole chunk (each chunk's step follows its speeds).
+    t = np.array([0.0, 0.5, 5.5, 9.0])
+    v = np.array([0.0, 0.0, 40.0, 40.0]) / 3.6
+    scenario = dataclasses.replace(
+        _cycle_scenario(nedc, t, v, duration=6.2),
+        output=dataclasses.replace(nedc.output, store_rate=1000.0),
+    )
+    scenario = dataclasses.replace(
+        scenario, solver=dataclasses.replace(scenario.solver, chunk=0.01)
+    )
+    straight = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+    folder = tmp_path / "parts"
+    for stop in (5.53, 5.6):
+        checkpoint = Checkpoint(folder, scenario.to_toml(), every_s=0.01)
+        DrivelineSimulation(scenario, TABLE).run(
+            progress=False, duration=stop, checkpoint=checkpoint
+        )
+    again = Checkpoint(folder, scenario.to_toml(), every_s=0.01)
+    assert again.resumed_from == pytest.approx(5.6)
+    resumed = DrivelineSimulation(scenario, TABLE).run(progress=False, checkpoint=again).ds
+    np.testing.assert_allclose(resumed.t.values, straight.t.values, rtol=0.0, atol=1e-12)
+    for name in ("pinion_torque", "disc_speed", "clutch_torque", "dte", "gearbox_work"):
+        np.testing.assert_allclose(
+            resumed[name].values, straight[name].values, rtol=1e-9, atol=1e-12
+        )
+    # a checkpoint of another format is refused by name, not misread
+    meta = folder / "meta.json"
+    meta.write_text(meta.read_text().replace('"format": 2', '"format": 1'))
+    with pytest.raises(CheckpointError, match="checkpoint of format 1, written by another"):
+        Checkpoint(folder, scenario.to_toml())
+
+
 def test_engine_over_speed_ends_the_run_naming_the_time_and_the_gear(nedc):
     # 1st gear reaches 4500 rpm near 50 km/h
     t = np.arange(0.0, 12.0)
@@ -318,7 +355,7 @@ def test_upshift_releases_the_gear_at_zero_torque_and_synchronises_at_the_cone_c
     # slipping clutch's torque every 5 ms while it closes again
     assert np.abs(np.diff(ds.clutch_torque.values[window])).max() < 2.0
     # released at zero torque, the propshaft keeps no spring energy to lose (freeing it
-    # at -100 N·m lost T²/2k = 0.5 J); the energy balance closes over the shift
+    # wound up lost T²/2k = 0.78 J); the energy balance closes over the shift
     assert ds.attrs["energy_coupling_work_J"] < 1e-3
     assert abs(ds.attrs["energy_relative_residual"]) < 1e-5
 
