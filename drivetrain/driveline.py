@@ -966,11 +966,6 @@ class DrivelineModel(TableSlices, StopRequests):
         self._set_friction(self._filtered_torque, v[2])
         self._log.append((t, tuple(held), tuple(self._flanks), self._friction))
 
-    @property
-    def coupling_applied(self) -> tuple[str, int]:
-        """Coupling and gear the gearbox applies now (a disengagement may be pending)."""
-        return self._coupled
-
     def _state(self, q, v) -> DrivelineState:
         return DrivelineState(tuple(q[:_N_BODIES]), tuple(v[:_N_BODIES]), v[_Z], v[_TT])
 
