@@ -414,7 +414,7 @@ class DrivelineModelSpec(TorsionalModelSpec):
         default 40 (assumed: the cone torque ``n F_a μ R_c / sin α`` of a
         multi-cone 1st/2nd-gear synchroniser of a light van, e.g. 3 cones,
         sleeve force 380 N, μ = 0.1, mean cone radius 40 mm, cone angle 6.5°
-        give 40 N·m; a 1→2 upshift at 39 km/h then synchronises 0.21 s after
+        give 40 N·m; a 1→2 upshift at 39 km/h then synchronises 0.22 s after
         the gear change, 0.13 s of it at the capacity).
     synchroniser_build_up : float [s]
         Time over which the cone torque rises linearly from zero to the
