@@ -1299,6 +1299,12 @@ ANTI_JERK_DAMPING = 600.0
 #: near 2. The wheel-referred 600 N·m·s/rad gives 1.0, 1.7 and 2.7 in 3rd to 5th gear;
 #: at 100 km/h in 5th the throttle swung between 0 and 1 every few updates.
 ANTI_JERK_LOOP_GAIN = 0.5
+#: The anti-jerk acts on the twist rate averaged over one period of the lowest engine
+#: order (a crank-angle mean speed, as an ECU's segment time gives it), over at most
+#: this long [s]. Sampled raw at each update it answered the firing ripple (1.7 N·m of
+#: command at the 2nd order in 3rd, with aliases) and raised the 2nd-order pinion torque
+#: by 28 %. Without the loop-gain cap its lag made the loop unstable in 5th gear.
+ANTI_JERK_WINDOW_MAX_S = 0.1
 
 
 class DrivelineController:
@@ -1383,6 +1389,10 @@ class DrivelineController:
             self.pedal = scenario.drive.throttle
         self.log: list[tuple] = []
         self._standstills = self._standing_intervals() if self._is_cycle else []
+        orders = [o for o in scenario.engine.ripple.orders if o > 0.0]
+        self._lowest_order = min(orders) if orders else None
+        #: (t, crank angle, wheel angle) at the recent updates, for the anti-jerk's mean speeds
+        self._angles: list[tuple[float, float, float]] = []
 
     # -- targets ---------------------------------------------------------------
 
@@ -1650,6 +1660,31 @@ class DrivelineController:
             return self.clutch, engine_in_gear
         return self.clutch, s.model.clutch.launch_speed if self.gear == 1 else 1.05 * idle
 
+    def _mean_speeds(self, t: float, state: DrivelineState) -> tuple[float, float]:
+        """Engine and wheel speeds [rad/s] averaged over one period of the lowest engine order.
+
+        From the angles at the recent updates (recorded by :meth:`__call__`), the
+        one a period ago interpolated linearly; the raw speeds without engine
+        orders or without history.
+        """
+        angles = self._angles
+        _, theta_e, theta_w = angles[-1]
+        w_e = state.speed("engine")
+        if self._lowest_order is None or w_e <= 0.0:
+            return w_e, state.speed("wheel")
+        window = min(2.0 * math.pi / (self._lowest_order * w_e), ANTI_JERK_WINDOW_MAX_S)
+        start = t - window
+        if angles[0][0] > start - 1e-12:  # not enough history yet
+            t0, e0, w0 = angles[0]
+        else:
+            k = next(i for i in range(len(angles) - 1, -1, -1) if angles[i][0] <= start)
+            (ta, ea, wa), (tb, eb, wb) = angles[k], angles[k + 1]
+            x = (start - ta) / (tb - ta)
+            t0, e0, w0 = start, ea + x * (eb - ea), wa + x * (wb - wa)
+        if t - t0 <= 0.0:
+            return w_e, state.speed("wheel")
+        return (theta_e - e0) / (t - t0), (theta_w - w0) / (t - t0)
+
     # -- the controller --------------------------------------------------------------
 
     def __call__(self, t: float, state: DrivelineState) -> DrivelineInputs:
@@ -1677,6 +1712,10 @@ class DrivelineController:
                     f"engine over-speed at t = {t:.3f} s in gear {self.request}: the target "
                     f"{3.6 * float(self.target_speed(t)):.1f} km/h needs {err.value} rpm"
                 ) from None
+        angles = self._angles
+        angles.append((t, state.angles[0], state.angles[BODIES.index("wheel")]))
+        while len(angles) > 2 and angles[1][0] <= t - ANTI_JERK_WINDOW_MAX_S:
+            del angles[0]
         ratio = p.gear_ratios[self.gear - 1] if self.gear else 0.0
         engine_in_gear = ratio * self._i_f * w_w
         demand, full = self.pedal, self.full
@@ -1691,7 +1730,8 @@ class DrivelineController:
             throttle = self._governor(target, w_e, load, drag, full, dt)
         elif self.phase == "drive":
             # the engine ECU's active damping (anti-jerk) against the driveline twist rate
-            twist = w_e - engine_in_gear
+            w_e_mean, w_w_mean = self._mean_speeds(t, state)
+            twist = w_e_mean - ratio * self._i_f * w_w_mean
             damping = min(
                 ANTI_JERK_DAMPING / (ratio * self._i_f) ** 2,
                 ANTI_JERK_LOOP_GAIN * p.engine_inertia / s.solver.update_period,
@@ -1753,6 +1793,7 @@ class DrivelineController:
             "gear": self.gear,
             "coupling": self.coupling,
             "log": [list(entry) for entry in self.log[-1:]],
+            "angles": [list(entry) for entry in self._angles],
         }
 
     def restore(self, state: dict) -> None:
@@ -1771,6 +1812,7 @@ class DrivelineController:
         self.full, self.full_in_gear = state["full"], state["full_in_gear"]
         self.phase, self.gear, self.coupling = state["phase"], state["gear"], state["coupling"]
         self.log = [tuple(entry) for entry in state["log"]]
+        self._angles = [tuple(entry) for entry in state["angles"]]
 
 
 # ---------------------------------------------------------------------------

@@ -11,6 +11,7 @@ import pytest
 from scipy.signal import butter, sosfiltfilt
 
 from contact.tables import load_default
+from drivetrain import driveline
 from drivetrain.checkpoint import Checkpoint, CheckpointError
 from drivetrain.driveline import (
     PARK_LEAD_S,
@@ -403,6 +404,44 @@ def test_anti_jerk_keeps_a_steady_cruise_in_top_gear_steady(nedc):
     sos = butter(4, [5.0, 45.0], "bandpass", fs=1000.0, output="sos")
     band = sosfiltfilt(sos, ds.halfshaft_torque.values)[(ds.t.values > 40.0) & (ds.t.values < 50.0)]
     assert np.sqrt(np.mean(band**2)) < 1.0  # N·m (2.8 uncapped)
+
+
+def _order_amplitude(t, x, frequency):
+    """Amplitude of ``x`` at ``frequency`` [Hz] (quadratic trend removed, Hann window)."""
+    x = x - np.polyval(np.polyfit(t, x, 2), t)
+    window = np.hanning(x.size)
+    spectrum = np.abs(np.fft.rfft(x * window)) * 2.0 / window.sum()
+    k = np.argmin(np.abs(np.fft.rfftfreq(x.size, t[1] - t[0]) - frequency))
+    return spectrum[k - 2 : k + 3].max()
+
+
+def test_anti_jerk_damps_the_shuffle_without_answering_the_firing_order(nedc, monkeypatch):
+    # steady 50 km/h in 3rd (about 1480 rpm, 2nd engine order near 50 Hz): the ECU's active
+    # damping works on the twist rate averaged over a firing period. Sampled raw every 5 ms
+    # it commanded 1.7 N·m at the firing order (and aliases), which raised the 2nd-order
+    # pinion torque by 28 % above the run without active damping (42 % before the cap on
+    # its loop gain, test_anti_jerk_keeps_a_steady_cruise_in_top_gear_steady).
+    t = np.arange(0.0, 18.0)
+    v = np.interp(t, [0, 1, 4, 7, 10, 18], [0, 0, 15, 30, 50, 50]) / 3.6
+    gear = np.select([t < 1, t < 4, t < 7], [0, 1, 2], 3)
+    scenario = dataclasses.replace(
+        _cycle_scenario(nedc, t, v, gear=gear, duration=17.0),
+        output=dataclasses.replace(nedc.output, store_rate=2000.0),
+    )
+    runs = {}
+    for damping in (driveline.ANTI_JERK_DAMPING, 0.0):
+        monkeypatch.setattr(driveline, "ANTI_JERK_DAMPING", damping)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", CycleFollowingWarning)
+            ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+        runs[damping] = ds.sel(t=slice(13.0, 17.0))
+    active, passive = runs.values()
+    time = active.t.values
+    order = 2.0 * float(active.engine_speed.mean()) / (2.0 * np.pi)  # [Hz]
+    assert 45.0 < order < 55.0
+    assert _order_amplitude(time, active.engine_torque.values, order) < 0.1  # N·m
+    pinion = [_order_amplitude(time, r.pinion_torque.values, order) for r in (active, passive)]
+    assert pinion[0] == pytest.approx(pinion[1], rel=0.05)
 
 
 def test_downshift_in_a_deceleration_opens_the_clutch_with_the_throttle_off():
