@@ -58,6 +58,17 @@ def _cycle_scenario(scenario, t, v, gear=None, duration=None):
     )
 
 
+def _run_prescribed(scenario, t, v, gear, duration, store_rate):
+    """Dataset of a driveline run of a prescribed-gear trace [km/h] (falling behind is quiet)."""
+    scenario = dataclasses.replace(
+        _cycle_scenario(scenario, t, np.asarray(v, float) / 3.6, gear=gear, duration=duration),
+        output=dataclasses.replace(scenario.output, store_rate=store_rate),
+    )
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", CycleFollowingWarning)
+        return scenario, DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+
+
 # ---------------------------------------------------------------------------
 # element laws
 # ---------------------------------------------------------------------------
@@ -366,15 +377,9 @@ def test_retargeting_a_synchronisation_keeps_the_cone_torque_continuous(nedc):
     # 16.15 s, while the input still synchronises to 2nd: the lever moves on to the 1st-gear
     # cone, whose torque builds from the one held (it restarted from zero: a 22 N·m step)
     t = np.round(np.arange(0.0, 19.0, 0.05), 2)
-    v = np.interp(t, [0, 1, 4, 7, 10, 25], [0, 0, 15, 30, 45, 30]) / 3.6
+    v = np.interp(t, [0, 1, 4, 7, 10, 25], [0, 0, 15, 30, 45, 30])
     gear = np.select([t < 1, t < 4, t < 7, t < 16, t < 16.15], [0, 1, 2, 3, 2], 1)
-    scenario = dataclasses.replace(
-        _cycle_scenario(nedc, t, v, gear=gear, duration=16.6),
-        output=dataclasses.replace(nedc.output, store_rate=5000.0),
-    )
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", CycleFollowingWarning)
-        ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+    scenario, ds = _run_prescribed(nedc, t, v, gear, duration=16.6, store_rate=5000.0)
     window = (ds.t.values > 16.1) & (ds.t.values < 16.5)
     gears = ds.gear.values[window]
     assert {2, 1} <= set(gears.tolist())  # synchronising to 2nd, then to 1st
@@ -389,15 +394,9 @@ def test_anti_jerk_keeps_a_steady_cruise_in_top_gear_steady(nedc):
     # the throttle swung between 0 and 1 (standard deviation 0.33); capped at a loop gain
     # of 0.5 the command is steady and the half-shafts carry no 5-45 Hz oscillation
     t = np.arange(0.0, 60.0)
-    v = np.interp(t, [0, 1, 6, 12, 20, 28, 60], [0, 0, 20, 40, 70, 100, 100]) / 3.6
+    v = np.interp(t, [0, 1, 6, 12, 20, 28, 60], [0, 0, 20, 40, 70, 100, 100])
     gear = np.select([t < 1, t < 6, t < 12, t < 20, t < 28], [0, 1, 2, 3, 4], 5)
-    scenario = dataclasses.replace(
-        _cycle_scenario(nedc, t, v, gear=gear, duration=50.0),
-        output=dataclasses.replace(nedc.output, store_rate=1000.0),
-    )
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", CycleFollowingWarning)
-        ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+    _, ds = _run_prescribed(nedc, t, v, gear, duration=50.0, store_rate=1000.0)
     steady = ds.sel(t=slice(40.0, 50.0))
     assert np.all(steady.gear.values == 5) and np.all(steady.clutch.values == 1.0)
     assert steady.throttle.values.std() < 0.05
@@ -422,18 +421,12 @@ def test_anti_jerk_damps_the_shuffle_without_answering_the_firing_order(nedc, mo
     # pinion torque by 28 % above the run without active damping (42 % before the cap on
     # its loop gain, test_anti_jerk_keeps_a_steady_cruise_in_top_gear_steady).
     t = np.arange(0.0, 18.0)
-    v = np.interp(t, [0, 1, 4, 7, 10, 18], [0, 0, 15, 30, 50, 50]) / 3.6
+    v = np.interp(t, [0, 1, 4, 7, 10, 18], [0, 0, 15, 30, 50, 50])
     gear = np.select([t < 1, t < 4, t < 7], [0, 1, 2], 3)
-    scenario = dataclasses.replace(
-        _cycle_scenario(nedc, t, v, gear=gear, duration=17.0),
-        output=dataclasses.replace(nedc.output, store_rate=2000.0),
-    )
     runs = {}
     for damping in (driveline.ANTI_JERK_DAMPING, 0.0):
         monkeypatch.setattr(driveline, "ANTI_JERK_DAMPING", damping)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", CycleFollowingWarning)
-            ds = DrivelineSimulation(scenario, TABLE).run(progress=False).ds
+        _, ds = _run_prescribed(nedc, t, v, gear, duration=17.0, store_rate=2000.0)
         runs[damping] = ds.sel(t=slice(13.0, 17.0))
     active, passive = runs.values()
     time = active.t.values
