@@ -1290,8 +1290,10 @@ ENGAGE_MARGIN = 20.0
 LAUNCH_TORQUE_SHARE = 0.9
 #: Active damping of the engine ECU (anti-jerk), referred to the wheels
 #: [N·m·s/rad]: the engine torque is corrected by ``−c/(i_g i_f)²·(ω_e − i_g i_f ω_w)``
-#: while the clutch is closed. 600 N·m·s/rad damps the 1st-gear shuffle mode
-#: (3 Hz) at about 30 % of critical, as production anti-jerk functions aim at.
+#: while the clutch is closed, with both speeds averaged over a firing period and the
+#: engine damping capped (ANTI_JERK_WINDOW_MAX_S, ANTI_JERK_LOOP_GAIN). 600 N·m·s/rad
+#: damps the 1st-gear shuffle mode (3 Hz) at about 30 % of critical, as production
+#: anti-jerk functions aim at.
 ANTI_JERK_DAMPING = 600.0
 #: Largest loop gain ``c_e Δt / J_e`` of the sampled anti-jerk on the flywheel (engine
 #: damping ``c_e`` = ANTI_JERK_DAMPING/(i_g i_f)², update period Δt): above the damper
