@@ -868,20 +868,24 @@ class DrivelineModel(TableSlices, StopRequests):
         stretch = q[1] * held[_INV_RATIO] - q[2] - held[_OFFSET]
         return held[_KPS] * stretch + held[_CSHAFT] * (v[1] * held[_INV_RATIO] - v[2])
 
+    def _cone_torque(self, t: float, v) -> float:
+        """Synchroniser torque [N·m] of the held synchronisation at time ``t`` (0 when none)."""
+        held, p = self._held, self.driveline
+        if not held[_CSYNC]:
+            return 0.0
+        return synchroniser_torque(
+            held[_CSYNC],
+            v[1] * held[_INV_RATIO] - v[2],
+            t - held[_SYNC_START],
+            p.synchroniser_capacity,
+            p.synchroniser_build_up,
+        )
+
     def _set_coupling(self, t: float, q, v, inputs: DrivelineInputs) -> None:
         """Apply the coupling and gear of ``inputs`` to the held values at time ``t``."""
         p, held = self.driveline, self._held
         retarget = inputs.coupling == "sync" and self._coupled[0] == "sync"
-        if retarget:  # the cone torque now, before the ratio changes
-            cone = abs(
-                synchroniser_torque(
-                    held[_CSYNC],
-                    v[1] * held[_INV_RATIO] - v[2],
-                    t - held[_SYNC_START],
-                    p.synchroniser_capacity,
-                    p.synchroniser_build_up,
-                )
-            )
+        cone = abs(self._cone_torque(t, v)) if retarget else 0.0  # before the ratio changes
         if self._coupled[0] == "engaged":
             stretch = q[1] * held[_INV_RATIO] - q[2] - held[_OFFSET]
             self.coupling_work += 0.5 * held[_KPS] * stretch**2
@@ -917,7 +921,7 @@ class DrivelineModel(TableSlices, StopRequests):
             self._log.append((t, tuple(self._held), tuple(self._flanks), self._friction))
 
     def _apply(self, t: float, q, v, inputs: DrivelineInputs) -> None:
-        p, held = self.driveline, self._held
+        held = self._held
         if (inputs.coupling, inputs.gear) != self._coupled:
             # the sleeve leaves an engaged gear when its torque has (nearly) gone: with the
             # clutch open the wound-up propshaft unwinds on the disc within a few ms; freeing
@@ -948,17 +952,7 @@ class DrivelineModel(TableSlices, StopRequests):
         held[_TYRE] = self._tyre_relaxation_rate(v[5])
         self._inputs = inputs
         # propshaft torque, filtered, sets the mesh slices and the friction operating point
-        stretch = q[1] * held[_INV_RATIO] - q[2] - held[_OFFSET]
-        rate = v[1] * held[_INV_RATIO] - v[2]
-        torque = held[_KPS] * stretch + held[_CSHAFT] * rate
-        if held[_CSYNC]:
-            torque += synchroniser_torque(
-                held[_CSYNC],
-                rate,
-                t - held[_SYNC_START],
-                p.synchroniser_capacity,
-                p.synchroniser_build_up,
-            )
+        torque = self._shaft_torque(q, v) + self._cone_torque(t, v)
         dt = 0.0 if self._last_update is None else t - self._last_update
         self._filtered_torque += (torque - self._filtered_torque) * min(1.0, dt / TORQUE_FILTER_S)
         self._last_update = t
